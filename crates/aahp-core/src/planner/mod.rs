@@ -27,7 +27,7 @@ pub use config::{
 pub use dwa::{DwaConfig, DwaState, MAX_DWA_CHORDS, MAX_DWA_HORIZON_PERIODS, MAX_DWA_SAMPLES};
 pub use env::{Inflated, Near, Sensed};
 pub use episode::{EpisodeConfig, MAX_STEPS};
-pub use predict::{moving_gap, MovingDisc, WithMovers, MAX_MOVING};
+pub use predict::{moving_contact_time, standing_gap, MovingDisc, WithMovers, MAX_MOVING};
 pub use pursuit::PursuitConfig;
 pub use reference::{plan_reference_path, ReferenceConfig, ReferencePath};
 pub use tracker::PathTracker;
@@ -361,8 +361,11 @@ impl Planner {
 
     /// The evasive move when no candidate is feasible with the movers predicted: among the
     /// all-round candidates that are feasible in `world` (the movers left out), the one whose
-    /// move keeps the largest gap to the moving discs ([`moving_gap`]); `Stuck` when none is.
-    /// Standing still is what lets a walker walk into the robot.
+    /// first contact with a moving disc comes latest ([`moving_contact_time`]: a contact only
+    /// while standing at the candidate leaves the next decision time to act, one during the move
+    /// does not), ties (no contact at all) broken by the largest gap while standing there
+    /// afterwards ([`standing_gap`]); `Stuck` when none is feasible. Standing still is what lets
+    /// a walker walk into the robot (measured: staying put as a further option made it worse).
     ///
     /// # Errors
     /// As [`Planner::step_with_movers`].
@@ -384,14 +387,13 @@ impl Planner {
         let best = (0..cands.len())
             .filter(|&i| cands.feasible[i])
             .map(|i| {
-                (
-                    i,
-                    moving_gap(p, cands.points[i], r, movers, horizon[0], horizon[1]),
-                )
+                let q = cands.points[i];
+                let t = moving_contact_time(p, q, r, movers, horizon[0], horizon[1]);
+                (i, (t, standing_gap(q, r, movers, horizon[0], horizon[1])))
             })
-            .fold(None, |acc: Option<(usize, f64)>, (i, g)| match acc {
-                Some((_, bg)) if bg >= g => acc,
-                _ => Some((i, g)),
+            .fold(None, |acc: Option<(usize, (f64, f64))>, (i, s)| match acc {
+                Some((_, bs)) if bs >= s => acc,
+                _ => Some((i, s)),
             });
         let step = match best {
             Some((i, _)) => Step {

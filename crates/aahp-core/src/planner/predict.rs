@@ -234,17 +234,11 @@ impl<N: Near> Near for MoversNear<'_, N> {
     }
 }
 
-/// How far (m) the robot's disc stays from the discs if it moves `a -> b` during `horizon` s and
-/// then stands at `b` for `dwell` s: the smallest gap `distance - (r + radius)` over all discs
-/// (`INFINITY` without discs; negative when they meet).
-pub fn moving_gap(
-    a: [f64; 2],
-    b: [f64; 2],
-    r: f64,
-    discs: &[MovingDisc],
-    horizon: f64,
-    dwell: f64,
-) -> f64 {
+/// How far (m) the robot's disc stays from the discs once it has moved `a -> b` (in `horizon`
+/// s) and stands at `b` for `dwell` s: the smallest gap `distance - (r + radius)` over the
+/// discs and that standing time (`INFINITY` without discs; negative when they meet). The move
+/// itself is judged by [`moving_contact_time`].
+pub fn standing_gap(b: [f64; 2], r: f64, discs: &[MovingDisc], horizon: f64, dwell: f64) -> f64 {
     discs.iter().fold(f64::INFINITY, |g, m| {
         let rb = [
             b[0] - m.velocity[0] * horizon,
@@ -252,9 +246,59 @@ pub fn moving_gap(
         ];
         let hd = horizon + dwell;
         let rc = [b[0] - m.velocity[0] * hd, b[1] - m.velocity[1] * hd];
-        let d = point_segment(m.center, a, rb).min(point_segment(m.center, rb, rc));
-        g.min(d - r - m.radius)
+        g.min(point_segment(m.center, rb, rc) - r - m.radius)
     })
+}
+
+/// When (s after the start of the step) the robot's disc first meets a disc if it moves `a -> b`
+/// during `horizon` s and then stands at `b` for `dwell` s: the earliest contact over all discs,
+/// `INFINITY` when there is none within `horizon + dwell`. The evasive move prefers the latest
+/// contact: one that comes only while standing still leaves the next decision time to act.
+///
+/// A robot already within a disc's reach (a track is an estimate, and its disc is padded) is
+/// in contact from the start whatever it does; for such a disc, contact means coming closer than
+/// it is now, so that moves out of it are told apart from moves deeper into it.
+pub fn moving_contact_time(
+    a: [f64; 2],
+    b: [f64; 2],
+    r: f64,
+    discs: &[MovingDisc],
+    horizon: f64,
+    dwell: f64,
+) -> f64 {
+    discs.iter().fold(f64::INFINITY, |first, m| {
+        let rb = [
+            b[0] - m.velocity[0] * horizon,
+            b[1] - m.velocity[1] * horizon,
+        ];
+        let hd = horizon + dwell;
+        let rc = [b[0] - m.velocity[0] * hd, b[1] - m.velocity[1] * hd];
+        let d0 = (a[0] - m.center[0]).hypot(a[1] - m.center[1]);
+        let reach = (r + m.radius).min(d0 * (1.0 - 1e-9));
+        let t = first_within(m.center, reach, a, rb)
+            .map(|u| u * horizon)
+            .or_else(|| first_within(m.center, reach, rb, rc).map(|u| horizon + u * dwell))
+            .unwrap_or(f64::INFINITY);
+        first.min(t)
+    })
+}
+
+/// The smallest `u` in `[0, 1]` at which `p0 + u (p1 - p0)` is within `reach` of `c`.
+fn first_within(c: [f64; 2], reach: f64, p0: [f64; 2], p1: [f64; 2]) -> Option<f64> {
+    let f = [p0[0] - c[0], p0[1] - c[1]];
+    let cc = f[0] * f[0] + f[1] * f[1] - reach * reach;
+    if cc <= 0.0 {
+        return Some(0.0);
+    }
+    let d = [p1[0] - p0[0], p1[1] - p0[1]];
+    let aa = d[0] * d[0] + d[1] * d[1];
+    let bb = f[0] * d[0] + f[1] * d[1];
+    let disc = bb * bb - aa * cc;
+    if aa <= 0.0 || bb >= 0.0 || disc < 0.0 {
+        return None;
+    }
+    let u = (-bb - disc.sqrt()) / aa;
+    (u <= 1.0).then_some(u.max(0.0))
 }
 
 #[cfg(test)]
@@ -316,6 +360,52 @@ mod tests {
         assert!(careful
             .near([10.0, 10.0], 5.0)
             .segment_clear([10.0, 10.0], [8.0, 10.0], 0.25));
+    }
+
+    #[test]
+    fn contact_time_is_the_first_meeting_during_the_move_or_the_dwell() {
+        // A walker 2 m below (12, 10) walking up at 1 m/s; robot r = 0.25, walker 0.25: they
+        // touch when the walker is 0.5 m below, at t = 1.5 s (the robot stands there from 0.5 s).
+        let m = [MovingDisc {
+            center: [12.0, 8.0],
+            velocity: [0.0, 1.0],
+            radius: 0.25,
+        }];
+        let t = moving_contact_time([11.5, 10.0], [12.0, 10.0], 0.25, &m, 0.5, 2.0);
+        assert!((t - 1.5).abs() < 1e-12, "{t}");
+        // Met during the move: a disc standing at (11.9, 10.4) is reached when the robot, moving
+        // 1 m in 1 s along y = 10, comes within 0.5 m of its centre: at x = 11.6, t = 0.6 s.
+        let still = [MovingDisc {
+            center: [11.9, 10.4],
+            velocity: [0.0, 0.0],
+            radius: 0.25,
+        }];
+        let t = moving_contact_time([11.0, 10.0], [12.0, 10.0], 0.25, &still, 1.0, 2.0);
+        // The gap at time t (the robot at x = 11 + t) is zero at t and positive just before.
+        assert!((t - 0.6).abs() < 1e-12, "{t}");
+        // Already within reach (0.2 m from a disc of reach 0.5): moving deeper is a contact at
+        // once, moving out of it none.
+        let on = [MovingDisc {
+            center: [11.2, 10.0],
+            ..still[0]
+        }];
+        assert!(moving_contact_time([11.0, 10.0], [12.0, 10.0], 0.25, &on, 1.0, 2.0) < 1e-6);
+        assert_eq!(
+            moving_contact_time([11.0, 10.0], [10.0, 10.0], 0.25, &on, 1.0, 2.0),
+            f64::INFINITY
+        );
+        // Standing at (10, 10) after that move: 1.2 m from the centre, 0.7 m beyond its reach.
+        assert!((standing_gap([10.0, 10.0], 0.25, &on, 1.0, 2.0) - 0.7).abs() < 1e-12);
+        assert_eq!(moving_contact_time([11.0, 10.0], [12.0, 10.0], 0.25, &[], 1.0, 2.0), f64::INFINITY);
+        let away = [MovingDisc {
+            center: [12.0, 8.0],
+            velocity: [0.0, -1.0],
+            radius: 0.25,
+        }];
+        assert_eq!(
+            moving_contact_time([11.5, 10.0], [12.0, 10.0], 0.25, &away, 0.5, 2.0),
+            f64::INFINITY
+        );
     }
 
     #[test]
