@@ -47,11 +47,7 @@ fn setup() -> Setup {
             let x = 4.0 + 3.5 * i as f64;
             let y = 0.4 + 4.2 * ((i * 7 % 10) as f64 / 10.0);
             let v = if i % 2 == 0 { 0.9 } else { -0.7 };
-            MovingDisc {
-                center: [x, y],
-                velocity: [0.05, v],
-                radius: 0.28,
-            }
+            MovingDisc::new([x, y], [0.05, v], 0.28)
         })
         .collect();
     let circles: Vec<Obstacle> = movers

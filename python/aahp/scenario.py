@@ -36,6 +36,9 @@ _S, _A, _E = DEFAULTS["sensor"], DEFAULTS["astar"], DEFAULTS["episode"]
 SENSING = ("world", "scan")
 RECOVERY = ("none", "rotate")
 REPLAN = ("never", "blocked")
+PREDICT = ("auto", "linear", "none")
+#: Most lidar scans the tracker takes per step (``scan_rate`` times the step's duration, capped).
+MAX_SCANS_PER_STEP = 64
 SAFETY_RATIOS = ("area", "range")
 
 
@@ -89,12 +92,22 @@ class Scenario:
         rays a corner can stand out of the chord linking their hits. Default: half the gap between
         consecutive rays at ``step + 2 r`` (:func:`scan_margin_for`; 0.1 m at the paper's scale,
         6 mm for a 0.2 m robot with 0.5 m steps and a 360-ray lidar).
-    predict : {"auto", "none"}, default "auto"
+    predict : {"auto", "linear", "none"}, default "auto"
         How the planner sees moving obstacles: "auto" gives it each mover as a disc moving at its
         velocity, checked in space and time over the step (exact with ``sensing="world"``,
-        tracked from the scans with ``sensing="scan"``; see :mod:`aahp.tracking`); "none" shows
-        movers only where they stand (a purely reactive planner). No effect without movers
-        (world sensing) or without unexplained scan hits (scan sensing).
+        tracked from the scans with ``sensing="scan"``; see :mod:`aahp.tracking`), plus the
+        disc's mirror image in a mapped wall its course runs into (a mover turns there);
+        "linear" the discs alone (straight on, through walls); "none" shows movers only where
+        they stand (a purely reactive planner). No effect without movers (world sensing) or
+        without unexplained scan hits (scan sensing).
+    scan_rate : float, default 10.0
+        Hz of the simulated lidar with ``sensing="scan"`` and prediction: the tracker also takes
+        the scans between two decisions (taken from the robot's pose along the move), as a
+        real robot's tracker runs at its lidar's rate (at most ``MAX_SCANS_PER_STEP`` = 64 scans
+        per step). The planner decides once per step.
+    track_growth : float, default 0.4
+        m/s at which a tracked mover's disc grows over the prediction (scan sensing): a walker
+        may change course. 0 trusts the tracked velocity exactly. See ``docs/dynamic.md``.
     dwell : float, default 2.0
         With ``predict="auto"``: seconds after a step during which the robot, were it to stop at
         the candidate, must stay clear of every predicted mover (keeps it out of an approaching
@@ -131,6 +144,11 @@ class Scenario:
         Cell size (m) of the loop detector (default: ``step_length``).
     loop_visits : int, default 10
         The episode ends as ``loop`` when the robot has been in one loop cell more than this often.
+    traffic_loops : bool, default False
+        Count the entries into a loop cell made while a mover is within lidar range. By default
+        they do not count: dodging walkers back and forth is waiting for traffic, not the
+        paper's loop (measured in ``docs/dynamic.md``); the step limit still ends a robot that
+        never gets through.
     description : str
         Free text.
     paper : dict
@@ -155,6 +173,8 @@ class Scenario:
     sensing: str = "world"
     scan_margin: float | None = None
     predict: str = "auto"
+    scan_rate: float = 10.0
+    track_growth: float = 0.4
     dwell: float = 2.0
     recovery: str = "none"
     recovery_turn: float = _E["recovery_turn"]
@@ -171,6 +191,7 @@ class Scenario:
     astar_shortcut: bool = _A["shortcut"]
     loop_cell: float | None = None
     loop_visits: int = _E["loop_visits"]
+    traffic_loops: bool = False
     description: str = ""
     paper: dict[str, Any] = field(default_factory=dict, compare=False)
 
@@ -186,6 +207,8 @@ class Scenario:
         if self.scan_margin is not None:
             _non_negative("scan_margin", self.scan_margin)
         _non_negative("dwell", self.dwell)
+        _positive("scan_rate", self.scan_rate)
+        _non_negative("track_growth", self.track_growth)
         for name in ("goal_tolerance", "loop_cell", "step_length", "lidar_fov"):
             if getattr(self, name) is not None:
                 _positive(name, getattr(self, name))
@@ -200,12 +223,12 @@ class Scenario:
             ("sensing", SENSING),
             ("recovery", RECOVERY),
             ("replan", REPLAN),
-            ("predict", ("auto", "none")),
+            ("predict", PREDICT),
         ):
             if getattr(self, name) not in allowed:
                 raise _aahp.ScenarioError(f"{name}: must be one of {allowed}, got {getattr(self, name)!r}")
-        if not isinstance(self.stop_on_collision, (bool, np.bool_)) or not isinstance(self.astar_shortcut, (bool, np.bool_)):
-            raise _aahp.ScenarioError("stop_on_collision and astar_shortcut must be booleans")
+        if not all(isinstance(getattr(self, k), (bool, np.bool_)) for k in ("stop_on_collision", "astar_shortcut", "traffic_loops")):
+            raise _aahp.ScenarioError("stop_on_collision, astar_shortcut and traffic_loops must be booleans")
         if not isinstance(self.name, str) or not isinstance(self.description, str):
             raise _aahp.ScenarioError("name and description must be strings")
         try:
@@ -495,6 +518,8 @@ _SECTIONS: dict[str, dict[str, str]] = {
         "sensing": "sensing",
         "scan_margin": "scan_margin",
         "predict": "predict",
+        "scan_rate": "scan_rate",
+        "track_growth": "track_growth",
         "dwell": "dwell",
     },
     "simulation": {
@@ -502,6 +527,7 @@ _SECTIONS: dict[str, dict[str, str]] = {
         "max_steps": "max_steps",
         "loop_cell": "loop_cell",
         "loop_visits": "loop_visits",
+        "traffic_loops": "traffic_loops",
         "recovery": "recovery",
         "recovery_turn": "recovery_turn",
         "recovery_turns": "recovery_turns",

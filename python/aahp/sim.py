@@ -22,8 +22,8 @@ import numpy as np
 from aahp import _aahp
 from aahp.planners import APF, Planner, planner_from_name
 from aahp.replan import Replanner
-from aahp.tracking import ScanTracker, exact_discs
-from aahp.scenario import DEFAULTS, Scenario
+from aahp.tracking import ScanTracker, _bounding_radius, exact_discs, wall_images
+from aahp.scenario import DEFAULTS, MAX_SCANS_PER_STEP, Scenario
 
 #: Every episode ends with exactly one of these.
 OUTCOMES = ("reached", "stuck", "loop", "collision", "max_steps")
@@ -260,8 +260,18 @@ def simulate(
     replanner = Replanner(sc) if sc.replan == "blocked" and reference is not None else None
     current_ref = reference
     sensor = scene if scene is not None else sc.world
-    tracker = ScanTracker(sc) if (scan_only and sc.predict == "auto") else None
-    exact_movers = sc.predict == "auto" and not scan_only and bool(sc.movers)
+    predicting = sc.predict in ("auto", "linear")
+    tracker = ScanTracker(sc, growth=sc.track_growth) if (scan_only and predicting) else None
+    exact_movers = predicting and not scan_only and bool(sc.movers)
+    horizon = dt + sc.dwell
+    traffic_waits = bool(sc.movers) and not sc.traffic_loops
+    mover_radii = [(m, _bounding_radius(m.shape, m._route[0])) for m in sc.movers] if traffic_waits else []
+
+    def imaged(discs: np.ndarray | None) -> np.ndarray | None:
+        # Movers turn at walls: "auto" adds each disc's mirror image in the wall its course meets.
+        if discs is None or not len(discs) or sc.predict != "auto":
+            return discs
+        return wall_images(sc.world, discs, horizon)
     x, y, th = sc.start
     xs, ys, ths = [x], [y], [th]
     safeties: list[float] = []
@@ -272,6 +282,20 @@ def simulate(
     sim_t = 0.0
     collisions = turns = recoveries = 0
     is_apf = isinstance(p, APF)
+
+    # The lidar's scans between two decisions (at ``scan_rate``) feed the tracker too.
+    sub = min(MAX_SCANS_PER_STEP, max(1, int(math.floor(sc.scan_rate * dt + 1e-9)))) if tracker is not None else 1
+
+    def between(ax: float, ay: float, bx: float, by: float, bth: float, t0: float) -> None:
+        if tracker is None or sub <= 1:
+            return
+        for k in range(1, sub):
+            f = k / sub
+            tk = t0 + f * dt
+            if scene is not None and sc.movers:
+                scene.set_moving([m.shape_at(tk)._flat() for m in sc.movers])
+            pk = (ax + f * (bx - ax), ay + f * (by - ay), bth)
+            tracker.observe(pk, sensor.scan(pk, lidar_fov, lidar_rays, sc.sensor_range), lidar_fov, tk)
 
     def record_pose() -> None:
         xs.append(x)
@@ -316,12 +340,12 @@ def simulate(
                     current_ref = new
         if scan_only and ranges is not None:
             inc = lidar_fov / (lidar_rays - 1) if lidar_rays > 1 else 0.0
-            discs = tracker.update((x, y, th), ranges, lidar_fov, sim_t) if tracker is not None else None
+            discs = imaged(tracker.update((x, y, th), ranges, lidar_fov, sim_t)) if tracker is not None else None
             status, nx, ny, nth, safety, choice = core.step_scan(
                 x, y, th, ranges, -0.5 * lidar_fov, inc, sc.sensor_range, sc.margin, discs, (dt, sc.dwell)
             )
         else:
-            discs = exact_discs(sc, sim_t, dt) if exact_movers else None
+            discs = imaged(exact_discs(sc, sim_t, dt)) if exact_movers else None
             status, nx, ny, nth, safety, choice = core.step(x, y, th, scene, discs, (dt, sc.dwell))
         if record and not is_apf:
             decisions.append(_decision(core, (x, y, th), choice))
@@ -348,6 +372,7 @@ def simulate(
                 turns += 1
                 recoveries += 1
                 hit = check.move((x, y), (x, y), sim_t, sim_t + dt)
+                between(x, y, x, y, _wrap(th + sc.recovery_turn), sim_t)
                 sim_t += dt
                 th = _wrap(th + sc.recovery_turn)
                 record_pose()
@@ -363,6 +388,7 @@ def simulate(
             break
         turns = 0
         hit = check.move((x, y), (nx, ny), sim_t, sim_t + dt)
+        between(x, y, nx, ny, nth, sim_t)
         safeties.append(safety)
         x, y, th = nx, ny, nth
         sim_t += dt
@@ -377,6 +403,8 @@ def simulate(
         if key == last_cell:
             continue  # still in the same cell: not a new entry (a slow robot is not looping)
         last_cell = key
+        if traffic_waits and any(math.dist(m.center_at(sim_t), (x, y)) - m_r <= sc.sensor_range for m, m_r in mover_radii):
+            continue  # dodging walkers in view is waiting for traffic, not the paper's loop
         visits[key] = visits.get(key, 0) + 1
         if visits[key] > sc.loop_visits:
             outcome = "loop"

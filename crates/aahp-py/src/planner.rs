@@ -476,16 +476,25 @@ fn recover<S: aahp_core::planner::Sensed>(
     }
 }
 
-/// Moving discs from an `(n, 5)` array `(cx, cy, vx, vy, radius)`.
+/// Moving discs from an `(n, 5)` array `(cx, cy, vx, vy, radius)` or an `(n, 6)` one whose
+/// last column is the radius's growth (m/s) over the prediction.
 fn discs(a: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Vec<MovingDisc>> {
     let Some(a) = a else { return Ok(Vec::new()) };
+    let disc = |r: &[f64], growth: f64| MovingDisc {
+        center: [r[0], r[1]],
+        velocity: [r[2], r[3]],
+        radius: r[4],
+        growth,
+    };
+    if a.shape()[1] == 6 {
+        return Ok(rows::<6>(&a, "movers")?
+            .iter()
+            .map(|r| disc(r, r[5]))
+            .collect());
+    }
     Ok(rows::<5>(&a, "movers")?
-        .into_iter()
-        .map(|r| MovingDisc {
-            center: [r[0], r[1]],
-            velocity: [r[2], r[3]],
-            radius: r[4],
-        })
+        .iter()
+        .map(|r| disc(r, 0.0))
         .collect())
 }
 

@@ -18,12 +18,26 @@ pub struct MovingDisc {
     pub center: [f64; 2],
     /// Velocity (m/s).
     pub velocity: [f64; 2],
-    /// Radius (m).
+    /// Radius (m) now.
     pub radius: f64,
+    /// How fast (m/s) the radius grows over the prediction: the uncertainty of a tracked
+    /// velocity (`sigma_v`) makes the position `t` s ahead uncertain by about `sigma_v t`. 0 for
+    /// an exactly known motion.
+    pub growth: f64,
 }
 
 impl MovingDisc {
-    /// Check that every number is finite and the radius `>= 0`.
+    /// A disc with a known motion (no growth).
+    pub fn new(center: [f64; 2], velocity: [f64; 2], radius: f64) -> Self {
+        Self {
+            center,
+            velocity,
+            radius,
+            growth: 0.0,
+        }
+    }
+
+    /// Check that every number is finite and the radius and growth `>= 0`.
     pub fn validate(&self) -> Result<()> {
         let ok = self
             .center
@@ -31,7 +45,9 @@ impl MovingDisc {
             .chain(self.velocity.iter())
             .all(|v| v.is_finite())
             && self.radius.is_finite()
-            && self.radius >= 0.0;
+            && self.radius >= 0.0
+            && self.growth.is_finite()
+            && self.growth >= 0.0;
         if ok {
             Ok(())
         } else {
@@ -44,6 +60,24 @@ impl MovingDisc {
             self.center[0] + t * self.velocity[0],
             self.center[1] + t * self.velocity[1],
         ]
+    }
+
+    /// The radius `t` s ahead.
+    fn radius_at(&self, t: f64) -> f64 {
+        self.radius + self.growth * t
+    }
+
+    /// The robot's relative path in this disc's frame when it moves `a -> b` in `horizon` s and
+    /// stands at `b` for `dwell` s: `(a, b - v horizon, b - v (horizon + dwell))`.
+    fn relative(&self, b: [f64; 2], horizon: f64, dwell: f64) -> ([f64; 2], [f64; 2]) {
+        let hd = horizon + dwell;
+        (
+            [
+                b[0] - self.velocity[0] * horizon,
+                b[1] - self.velocity[1] * horizon,
+            ],
+            [b[0] - self.velocity[0] * hd, b[1] - self.velocity[1] * hd],
+        )
     }
 }
 
@@ -98,14 +132,15 @@ impl<'a, S> WithMovers<'a, S> {
         let d = [cos, sin];
         self.discs.iter().fold(r, |r, m| {
             let c = m.at(self.horizon);
+            let rad = m.radius_at(self.horizon);
             // Every point of a disc whose centre is farther than r + radius lies beyond the
             // range found so far: skip it (squares, with a hair of slack for rounding).
             let (dx, dy) = (c[0] - o[0], c[1] - o[1]);
-            let reach = r + m.radius;
+            let reach = r + rad;
             if dx * dx + dy * dy > reach * reach * (1.0 + 1e-12) + 1e-300 {
                 return r;
             }
-            r.min(ray_disc(o, d, c, m.radius))
+            r.min(ray_disc(o, d, c, rad))
         })
     }
 }
@@ -152,7 +187,7 @@ impl<S: Sensed> Sensed for WithMovers<'_, S> {
         let near = self.discs.iter().any(|m| {
             let c = m.at(self.horizon);
             let (dx, dy) = (c[0] - o[0], c[1] - o[1]);
-            (dx * dx + dy * dy).sqrt() - m.radius < range
+            (dx * dx + dy * dy).sqrt() - m.radius_at(self.horizon) < range
         });
         if !near {
             return;
@@ -173,7 +208,9 @@ impl<S: Sensed> Sensed for WithMovers<'_, S> {
         self.discs
             .iter()
             .fold(self.inner.segment_clearance(a, b), |c, m| {
-                c.min((point_segment(m.at(self.horizon), a, b) - m.radius).max(0.0))
+                c.min(
+                    (point_segment(m.at(self.horizon), a, b) - m.radius_at(self.horizon)).max(0.0),
+                )
             })
     }
 
@@ -201,7 +238,7 @@ impl<N: Near> Near for MoversNear<'_, N> {
             .fold(self.inner.clearance_upto(p, cap), |c, m| {
                 let q = m.at(self.horizon);
                 let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
-                c.min(((dx * dx + dy * dy).sqrt() - m.radius).max(0.0))
+                c.min(((dx * dx + dy * dy).sqrt() - m.radius_at(self.horizon)).max(0.0))
             })
     }
 
@@ -213,23 +250,30 @@ impl<N: Near> Near for MoversNear<'_, N> {
         self.inner.segment_clear(a, b, r)
             && self.discs.iter().all(|m| {
                 let h = self.horizon;
-                let rb = [b[0] - m.velocity[0] * h, b[1] - m.velocity[1] * h];
+                let (rb, rc) = m.relative(b, h, self.dwell);
                 let reach = r + m.radius;
                 // Then standing at b for `dwell` s: in the disc's frame, b - v h -> b - v (h + dwell).
-                let reach2 = reach * reach;
-                let hd = h + self.dwell;
-                let rc = [b[0] - m.velocity[0] * hd, b[1] - m.velocity[1] * hd];
-                if self.dwell > 0.0 && point_segment_sq(m.center, rb, rc) <= reach2 {
+                if self.dwell > 0.0
+                    && first_within(
+                        m.center,
+                        [reach + m.growth * h, m.growth * self.dwell],
+                        rb,
+                        rc,
+                    )
+                    .is_some()
+                {
                     return false;
                 }
-                if point_segment_sq(m.center, a, rb) > reach2 {
-                    return true;
+                match first_within(m.center, [reach, m.growth * h], a, rb) {
+                    None => true,
+                    // Already inside: the closest point of the relative move is its start.
+                    Some(u) => {
+                        u == 0.0
+                            && (rb[0] - a[0]) * (a[0] - m.center[0])
+                                + (rb[1] - a[1]) * (a[1] - m.center[1])
+                                >= 0.0
+                    }
                 }
-                let d0 = (a[0] - m.center[0]).hypot(a[1] - m.center[1]);
-                // Already inside: the closest point of the relative move is its start.
-                d0 <= reach
-                    && (rb[0] - a[0]) * (a[0] - m.center[0]) + (rb[1] - a[1]) * (a[1] - m.center[1])
-                        >= 0.0
             })
     }
 }
@@ -240,13 +284,18 @@ impl<N: Near> Near for MoversNear<'_, N> {
 /// itself is judged by [`moving_contact_time`].
 pub fn standing_gap(b: [f64; 2], r: f64, discs: &[MovingDisc], horizon: f64, dwell: f64) -> f64 {
     discs.iter().fold(f64::INFINITY, |g, m| {
-        let rb = [
-            b[0] - m.velocity[0] * horizon,
-            b[1] - m.velocity[1] * horizon,
-        ];
-        let hd = horizon + dwell;
-        let rc = [b[0] - m.velocity[0] * hd, b[1] - m.velocity[1] * hd];
-        g.min(point_segment(m.center, rb, rc) - r - m.radius)
+        let (rb, rc) = m.relative(b, horizon, dwell);
+        if m.growth == 0.0 {
+            return g.min(point_segment(m.center, rb, rc) - r - m.radius);
+        }
+        // distance - (r + radius(t)) is convex along the standing time: its minimum, sampled
+        // (a tie-break of the evasive move; 1/16 of the standing time is fine enough).
+        (0..=16).fold(g, |g, k| {
+            let u = f64::from(k) / 16.0;
+            let p = [rb[0] + u * (rc[0] - rb[0]), rb[1] + u * (rc[1] - rb[1])];
+            let d = (p[0] - m.center[0]).hypot(p[1] - m.center[1]);
+            g.min(d - r - m.radius_at(horizon + u * dwell))
+        })
     })
 }
 
@@ -267,37 +316,55 @@ pub fn moving_contact_time(
     dwell: f64,
 ) -> f64 {
     discs.iter().fold(f64::INFINITY, |first, m| {
-        let rb = [
-            b[0] - m.velocity[0] * horizon,
-            b[1] - m.velocity[1] * horizon,
-        ];
-        let hd = horizon + dwell;
-        let rc = [b[0] - m.velocity[0] * hd, b[1] - m.velocity[1] * hd];
+        let (rb, rc) = m.relative(b, horizon, dwell);
         let d0 = (a[0] - m.center[0]).hypot(a[1] - m.center[1]);
         let reach = (r + m.radius).min(d0 * (1.0 - 1e-9));
-        let t = first_within(m.center, reach, a, rb)
+        let t = first_within(m.center, [reach, m.growth * horizon], a, rb)
             .map(|u| u * horizon)
-            .or_else(|| first_within(m.center, reach, rb, rc).map(|u| horizon + u * dwell))
+            .or_else(|| {
+                first_within(
+                    m.center,
+                    [reach + m.growth * horizon, m.growth * dwell],
+                    rb,
+                    rc,
+                )
+                .map(|u| horizon + u * dwell)
+            })
             .unwrap_or(f64::INFINITY);
         first.min(t)
     })
 }
 
-/// The smallest `u` in `[0, 1]` at which `p0 + u (p1 - p0)` is within `reach` of `c`.
-fn first_within(c: [f64; 2], reach: f64, p0: [f64; 2], p1: [f64; 2]) -> Option<f64> {
+/// The smallest `u` in `[0, 1]` at which `p0 + u (p1 - p0)` is within `reach[0] + u reach[1]`
+/// of `c` (a reach growing linearly along the segment, `reach[1] >= 0`); `None` if never.
+///
+/// With `f = p0 - c`, `d = p1 - p0`, `R(u) = R0 + G u`: contact where
+/// `q(u) = |f + d u|^2 - R(u)^2 = (|d|^2 - G^2) u^2 + 2 (f.d - R0 G) u + |f|^2 - R0^2 <= 0`.
+fn first_within(c: [f64; 2], reach: [f64; 2], p0: [f64; 2], p1: [f64; 2]) -> Option<f64> {
+    let [r0, g] = reach;
     let f = [p0[0] - c[0], p0[1] - c[1]];
-    let cc = f[0] * f[0] + f[1] * f[1] - reach * reach;
+    let cc = f[0] * f[0] + f[1] * f[1] - r0 * r0;
     if cc <= 0.0 {
         return Some(0.0);
     }
     let d = [p1[0] - p0[0], p1[1] - p0[1]];
-    let aa = d[0] * d[0] + d[1] * d[1];
-    let bb = f[0] * d[0] + f[1] * d[1];
-    let disc = bb * bb - aa * cc;
-    if aa <= 0.0 || bb >= 0.0 || disc < 0.0 {
+    let aa = d[0] * d[0] + d[1] * d[1] - g * g;
+    let bb = f[0] * d[0] + f[1] * d[1] - r0 * g;
+    let u = if aa > 0.0 {
+        // Convex: the first root, when the minimum lies ahead and below zero.
+        let disc = bb * bb - aa * cc;
+        if bb >= 0.0 || disc < 0.0 {
+            return None;
+        }
+        (-bb - disc.sqrt()) / aa
+    } else if aa < 0.0 {
+        // Concave with q(0) > 0: one positive root (the reach outgrows the distance).
+        (bb + (bb * bb - aa * cc).sqrt()) / -aa
+    } else if bb < 0.0 {
+        -cc / (2.0 * bb)
+    } else {
         return None;
-    }
-    let u = (-bb - disc.sqrt()) / aa;
+    };
     (u <= 1.0).then_some(u.max(0.0))
 }
 
@@ -319,6 +386,7 @@ mod tests {
             center: [11.0, 9.0],
             velocity: [0.0, 2.0],
             radius: 0.3,
+            growth: 0.0,
         }];
         let env = WithMovers::new(&w, &m, 1.0, 0.0).unwrap();
         let near = env.near([10.0, 10.0], 5.0);
@@ -330,6 +398,7 @@ mod tests {
             center: [10.5, 10.0],
             velocity: [0.0, 0.0],
             radius: 0.3,
+            growth: 0.0,
         }];
         let env2 = WithMovers::new(&w, &m, 1.0, 0.0).unwrap();
         let near2 = env2.near([10.0, 10.0], 5.0);
@@ -348,6 +417,7 @@ mod tests {
             center: [12.0, 7.5],
             velocity: [0.0, 1.0],
             radius: 0.3,
+            growth: 0.0,
         }];
         let quick = WithMovers::new(&w, &m, 0.5, 0.0).unwrap();
         assert!(quick
@@ -370,6 +440,7 @@ mod tests {
             center: [12.0, 8.0],
             velocity: [0.0, 1.0],
             radius: 0.25,
+            growth: 0.0,
         }];
         let t = moving_contact_time([11.5, 10.0], [12.0, 10.0], 0.25, &m, 0.5, 2.0);
         assert!((t - 1.5).abs() < 1e-12, "{t}");
@@ -379,6 +450,7 @@ mod tests {
             center: [11.9, 10.4],
             velocity: [0.0, 0.0],
             radius: 0.25,
+            growth: 0.0,
         }];
         let t = moving_contact_time([11.0, 10.0], [12.0, 10.0], 0.25, &still, 1.0, 2.0);
         // The gap at time t (the robot at x = 11 + t) is zero at t and positive just before.
@@ -396,16 +468,84 @@ mod tests {
         );
         // Standing at (10, 10) after that move: 1.2 m from the centre, 0.7 m beyond its reach.
         assert!((standing_gap([10.0, 10.0], 0.25, &on, 1.0, 2.0) - 0.7).abs() < 1e-12);
-        assert_eq!(moving_contact_time([11.0, 10.0], [12.0, 10.0], 0.25, &[], 1.0, 2.0), f64::INFINITY);
+        assert_eq!(
+            moving_contact_time([11.0, 10.0], [12.0, 10.0], 0.25, &[], 1.0, 2.0),
+            f64::INFINITY
+        );
         let away = [MovingDisc {
             center: [12.0, 8.0],
             velocity: [0.0, -1.0],
             radius: 0.25,
+            growth: 0.0,
         }];
         assert_eq!(
             moving_contact_time([11.5, 10.0], [12.0, 10.0], 0.25, &away, 0.5, 2.0),
             f64::INFINITY
         );
+    }
+
+    #[test]
+    fn a_growing_disc_reaches_a_robot_the_fixed_one_misses() {
+        // A disc standing 1 m from the robot's end point, radius 0.25, robot r 0.25: it never
+        // reaches (12, 10); growing at 0.2 m/s its reach is 1 m after 2.5 s (0.5 s move, 2 s
+        // standing): contact at the end of the standing time.
+        let fixed = MovingDisc::new([13.0, 10.0], [0.0, 0.0], 0.25);
+        let grow = MovingDisc {
+            growth: 0.2,
+            ..fixed
+        };
+        let t =
+            |m: MovingDisc| moving_contact_time([11.5, 10.0], [12.0, 10.0], 0.25, &[m], 0.5, 2.0);
+        assert_eq!(t(fixed), f64::INFINITY);
+        assert!((t(grow) - 2.5).abs() < 1e-9, "{}", t(grow));
+        let w = open();
+        let clear = |m: MovingDisc, dwell: f64| {
+            let d = [m];
+            let env = WithMovers::new(&w, &d, 0.5, dwell).unwrap();
+            let near = env.near([11.5, 10.0], 5.0);
+            near.segment_clear([11.5, 10.0], [12.0, 10.0], 0.25)
+        };
+        assert!(clear(fixed, 2.0) && clear(grow, 1.9) && !clear(grow, 2.1));
+        // Standing gap: 1 m - 0.5 - 0.2 * 2.5 = 0 at the end.
+        assert!(standing_gap([12.0, 10.0], 0.25, &[grow], 0.5, 2.0).abs() < 1e-9);
+        // A negative or non-finite growth is refused.
+        let bad = [MovingDisc {
+            growth: -0.1,
+            ..fixed
+        }];
+        assert!(WithMovers::new(&w, &bad, 1.0, 0.0).is_err());
+    }
+
+    /// `first_within` against a fine sampling of its definition, over random segments.
+    #[test]
+    fn first_within_matches_sampling() {
+        let mut seed = 12345u64;
+        let mut rnd = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let c = [rnd() * 4.0 - 2.0, rnd() * 4.0 - 2.0];
+            let p0 = [rnd() * 4.0 - 2.0, rnd() * 4.0 - 2.0];
+            let p1 = [rnd() * 4.0 - 2.0, rnd() * 4.0 - 2.0];
+            let reach = [rnd(), rnd() * 2.0];
+            let inside = |u: f64| {
+                let p = [p0[0] + u * (p1[0] - p0[0]), p0[1] + u * (p1[1] - p0[1])];
+                (p[0] - c[0]).hypot(p[1] - c[1]) <= reach[0] + u * reach[1]
+            };
+            let sampled = (0..=20000)
+                .map(|k| f64::from(k) / 20000.0)
+                .find(|&u| inside(u));
+            match (first_within(c, reach, p0, p1), sampled) {
+                (None, None) => {}
+                (Some(u), Some(v)) => assert!((u - v).abs() < 1e-3, "{u} {v}"),
+                // A graze between samples.
+                (Some(u), None) => assert!(inside(u) || inside((u + 1e-9).min(1.0)) || u > 0.0),
+                (None, Some(v)) => panic!("missed a contact at {v}: {c:?} {reach:?} {p0:?} {p1:?}"),
+            }
+        }
     }
 
     #[test]
@@ -415,6 +555,7 @@ mod tests {
             center: [15.0, 12.0],
             velocity: [0.0, -2.0],
             radius: 1.0,
+            growth: 0.0,
         }];
         let env = WithMovers::new(&w, &m, 1.0, 0.0).unwrap();
         assert!((env.cast_ray([10.0, 10.0], 0.0, 20.0) - 4.0).abs() < 1e-12);
@@ -429,6 +570,7 @@ mod tests {
             center: [f64::NAN, 0.0],
             velocity: [0.0, 0.0],
             radius: 1.0,
+            growth: 0.0,
         }];
         assert!(WithMovers::new(&w, &m, 1.0, 0.0).is_err());
         assert!(WithMovers::new(&w, &[], f64::INFINITY, 0.0).is_err());
