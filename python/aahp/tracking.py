@@ -88,7 +88,9 @@ class ScanTracker:
     not only at decisions) is cut into clusters of unexplained hits (consecutive rays whose hits
     are closer than ``link`` m). Hits in cells (``cell`` m) that have been hit in every scan for
     ``settle`` s are static (a box the map does not know, a worker who stopped): they stay in the
-    scan the planner sees, but are not tracked. A cluster's centre and radius come from a circle
+    scan the planner sees, but are not tracked. (From a moving robot the cells at the ends of a
+    box's face come and go, and give short-lived tracks; counting the neighbours of settled
+    cells as settled removed those but lost walkers next to boxes: more collisions, measured.) A cluster's centre and radius come from a circle
     fit when it is plausible (its radius between half and twice the cluster's spread, its centre
     beyond the hits), otherwise from the centroid moved back by half the spread with radius 1.5
     spread. Clusters are matched one to one to the predicted tracks, nearest first, within

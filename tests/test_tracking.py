@@ -1,0 +1,163 @@
+"""What the robot knows of movers from its own scans, and how the planner predicts them.
+
+Expected values are worked out by hand from the geometry of each case (a disc's centre and
+velocity, a mirror image in a wall), never read back from the code under test.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import aahp
+from aahp import _aahp
+from aahp.dynamic_worlds import corridor_crossing
+from aahp.tracking import ScanTracker, wall_images
+
+FOV = 2 * math.pi
+RAYS = 720
+
+
+def _scene_scan(world: aahp.World, pose: tuple[float, float, float], shapes: list, r: float = 5.0) -> np.ndarray:
+    seen = aahp.World(size=world.size, obstacles=list(world.obstacles) + shapes)
+    return seen.scan(pose, FOV, RAYS, r)
+
+
+def _tracker(world: aahp.World) -> ScanTracker:
+    sc = aahp.Scenario(world, (2.0, 10.0, 0.0), (18.0, 10.0), robot_radius=0.25, sensor_range=5.0)
+    return ScanTracker(sc)
+
+
+def test_a_walker_is_tracked_at_its_centre_radius_and_velocity() -> None:
+    w = aahp.World(size=(20.0, 20.0))
+    t = _tracker(w)
+    pose = (2.0, 10.0, 0.0)
+    for k in range(11):  # 1 s at 10 Hz: a 0.3 m walker 3 m ahead walking at (0.6, -0.8) m/s
+        c = (5.0 + 0.06 * k, 11.0 - 0.08 * k)
+        discs = t.update(pose, _scene_scan(w, pose, [aahp.Circle(*c, 0.3)]), FOV, 0.1 * k)
+    assert discs.shape == (1, 6)
+    cx, cy, vx, vy, rad, growth = discs[0]
+    assert math.hypot(cx - 5.6, cy - 10.2) < 0.01
+    assert math.hypot(vx - 0.6, vy + 0.8) < 0.05
+    assert rad == pytest.approx(0.3 + t.pad, abs=0.01)
+    assert growth == t.growth
+
+
+def test_two_walkers_passing_close_keep_their_own_tracks() -> None:
+    # 0.7 m apart, walking in opposite directions: one-to-one association keeps two tracks with
+    # opposite vertical velocities (nearest-track association would give both the same one).
+    w = aahp.World(size=(20.0, 20.0))
+    t = _tracker(w)
+    pose = (2.0, 10.0, 0.0)
+    for k in range(8):
+        a = aahp.Circle(5.0, 9.0 + 0.1 * k, 0.25)
+        b = aahp.Circle(5.7, 11.0 - 0.1 * k, 0.25)
+        discs = t.update(pose, _scene_scan(w, pose, [a, b]), FOV, 0.1 * k)
+    assert len(discs) == 2
+    order = np.argsort(discs[:, 0])
+    assert discs[order[0], 3] == pytest.approx(1.0, abs=0.1)
+    assert discs[order[1], 3] == pytest.approx(-1.0, abs=0.1)
+
+
+def test_a_box_the_map_does_not_know_stops_being_tracked_once_it_has_settled() -> None:
+    w = aahp.World(size=(20.0, 20.0))
+    t = _tracker(w)
+    box = aahp.Rect(5.0, 9.0, 6.0, 11.0)
+    counts = []
+    pose = (2.0, 10.0, 0.0)  # the robot waits in front of it
+    for k in range(26):
+        counts.append(len(t.update(pose, _scene_scan(w, pose, [box]), FOV, 0.1 * k)))
+    assert counts[0] == 1  # first seen: a track (it might be moving)
+    # Hit in the same cells for `settle` s, its hits are static; its track coasts `coast` s more.
+    assert counts[-1] == 0
+    # Settling is off with settle=0: the box stays a (nearly still) track.
+    t0 = dataclasses.replace(_tracker(w), settle=0.0)
+    for k in range(26):
+        discs = t0.update(pose, _scene_scan(w, pose, [box]), FOV, 0.1 * k)
+    assert len(discs) == 1 and math.hypot(*discs[0, 2:4]) < 0.2
+
+
+def test_a_walker_turning_round_is_re_learnt_within_half_a_second() -> None:
+    w = aahp.World(size=(20.0, 20.0))
+    t = _tracker(w)
+    pose = (2.0, 10.0, 0.0)
+    y = 9.0
+    for k in range(30):  # up at 1 m/s for 2 s, then down
+        v = 1.0 if k < 20 else -1.0
+        y += 0.1 * v if k else 0.0
+        discs = t.update(pose, _scene_scan(w, pose, [aahp.Circle(5.0, y, 0.3)]), FOV, 0.1 * k)
+        if k == 19:
+            assert discs[0, 3] == pytest.approx(1.0, abs=0.1)
+    assert discs[0, 3] == pytest.approx(-1.0, abs=0.25)
+
+
+def test_a_disc_heading_into_a_wall_gets_its_mirror_image() -> None:
+    # A wall x <= 1 (the world's edge at x = 0 plus a mapped block): a 0.3 m disc at (3, 5)
+    # walking left at 1 m/s touches it when its centre reaches x = 1.3, at t = 1.7 s; mirrored in
+    # the line x = 1.3 the image starts at (-0.4, 5) walking right.
+    w = aahp.World(size=(10.0, 10.0), obstacles=[aahp.Rect(0.0, 0.0, 1.0, 10.0)])
+    d = np.array([[3.0, 5.0, -1.0, 0.0, 0.3, 0.1]])
+    out = wall_images(w, d, horizon=2.5)
+    assert out.shape == (2, 6)
+    np.testing.assert_allclose(out[0], d[0])
+    np.testing.assert_allclose(out[1], [-0.4, 5.0, 1.0, 0.0, 0.3, 0.1], atol=1e-6)
+    # Too far to get there within the horizon, walking along the wall, or standing: no image.
+    assert len(wall_images(w, d, horizon=1.5)) == 1
+    assert len(wall_images(w, np.array([[3.0, 5.0, 0.0, 1.0, 0.3, 0.0]]), horizon=2.5)) == 1
+    assert len(wall_images(w, np.array([[3.0, 5.0, 0.0, 0.0, 0.3, 0.0]]), horizon=2.5)) == 1
+
+
+def test_a_growing_disc_blocks_a_move_the_fixed_disc_allows() -> None:
+    # The core's check through the binding: a disc standing 1 m beyond the candidate straight
+    # ahead. Fixed, the 0.5 m move and 2 s standing stay 0.5 m clear; growing at 0.3 m/s its
+    # reach after 2.5 s is 0.25 + 0.25 + 0.75 > 1 m: the straight move is no longer chosen.
+    w = aahp.World(size=(20.0, 20.0))
+    sc = aahp.Scenario(w, (10.0, 10.0, 0.0), (18.0, 10.0), robot_radius=0.25, sensor_range=3.0, step_length=0.5)
+    core = aahp.planners.planner_from_name("ahp").build(sc, None)
+    fixed = np.array([[11.5, 10.0, 0.0, 0.0, 0.25]])
+    grow = np.array([[11.5, 10.0, 0.0, 0.0, 0.25, 0.3]])
+    _, x0, y0, *_ = core.step(10.0, 10.0, 0.0, None, fixed, (0.5, 2.0))
+    _, x1, y1, *_ = core.step(10.0, 10.0, 0.0, None, grow, (0.5, 2.0))
+    assert (x0, y0) == pytest.approx((10.5, 10.0))
+    assert math.hypot(x1 - 10.5, y1 - 10.0) > 0.05
+    with pytest.raises(_aahp.ShapeError):
+        core.step(10.0, 10.0, 0.0, None, np.zeros((1, 7)), (0.5, 2.0))
+    with pytest.raises(_aahp.AahpError):
+        core.step(10.0, 10.0, 0.0, None, np.array([[11.5, 10.0, 0.0, 0.0, 0.25, -0.1]]), (0.5, 2.0))
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, math.nan, math.inf, True, "10"])
+def test_bad_scan_rate_is_a_scenario_error(bad) -> None:
+    with pytest.raises(_aahp.ScenarioError, match="scan_rate"):
+        dataclasses.replace(corridor_crossing(0), scan_rate=bad)
+
+
+@pytest.mark.parametrize("bad", [-0.1, math.nan, math.inf])
+def test_bad_track_growth_is_a_scenario_error(bad) -> None:
+    with pytest.raises(_aahp.ScenarioError, match="track_growth"):
+        dataclasses.replace(corridor_crossing(0), track_growth=bad)
+
+
+def test_dodging_walkers_in_view_is_waiting_not_a_loop() -> None:
+    # The shipped corridor: the robot waits in front of a box beside a walker's line for over a
+    # minute. Counting those entries, the paper's loop rule ends the episode; by default it gets
+    # through.
+    sc = aahp.scenario("corridor_crossing")
+    waited = aahp.simulate(sc, "aahp")
+    counted = aahp.simulate(dataclasses.replace(sc, traffic_loops=True), "aahp")
+    assert waited.outcome == "reached"
+    assert counted.outcome == "loop"
+
+
+def test_held_out_corridors_meet_issue_10s_bar() -> None:
+    """Issue 10's done-when on 20 corridors never used in development (seeds 7000-7019; 4-8
+    walkers crossing, two unknown boxes): AAHP with scan sensing reaches at least 85% and
+    collides in at most 5%. (The 400-world figures are in docs/dynamic.md.)"""
+    res = [aahp.simulate(corridor_crossing(s, sensing="scan"), "aahp") for s in range(7000, 7020)]
+    reached = sum(r.outcome == "reached" for r in res)
+    collided = sum(r.collisions > 0 for r in res)
+    assert reached >= 17, [r.reason for r in res if r.outcome != "reached"]
+    assert collided <= 1
