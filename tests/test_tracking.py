@@ -161,3 +161,21 @@ def test_held_out_corridors_meet_issue_10s_bar() -> None:
     collided = sum(r.collisions > 0 for r in res)
     assert reached >= 17, [r.reason for r in res if r.outcome != "reached"]
     assert collided <= 1
+
+
+def test_recovery_auto_rotates_only_among_movers() -> None:
+    w = aahp.World(size=(20.0, 20.0))
+    walker = aahp.Mover(aahp.Circle(10.0, 5.0, 0.3), waypoints=[(10.0, 15.0)], speed=1.0)
+    static = aahp.Scenario(w, (2.0, 10.0, 0.0), (18.0, 10.0), robot_radius=0.25, sensor_range=3.0)
+    moving = dataclasses.replace(static, movers=(walker,))
+    assert static.recovery == moving.recovery == "auto"
+    assert static.recovery_mode == "none" and moving.recovery_mode == "rotate"
+    assert dataclasses.replace(moving, recovery="none").recovery_mode == "none"
+    # In corridors with crossing walkers "no feasible candidate" is a passing state: ending the
+    # episode there (the paper's rule) stops robots that recovery gets through.
+    worlds = [corridor_crossing(s, sensing="world") for s in range(5000, 5010)]
+    none = [aahp.simulate(dataclasses.replace(sc, recovery="none"), "aahp") for sc in worlds]
+    recovering = [aahp.simulate(sc, "aahp") for sc in worlds]  # for_robot: recovery="rotate"
+    assert sum(r.outcome == "stuck" for r in none) >= 3
+    assert sum(r.outcome == "reached" for r in recovering) > sum(r.outcome == "reached" for r in none)
+    assert all(r.recoveries == 0 for r in none)

@@ -147,8 +147,9 @@ class LocalPlanner:
         ``ranges[i]`` is measured at angle ``angle_min + i * angle_increment`` from the heading
         (the ``sensor_msgs/LaserScan`` convention); ``inf``, ``NaN`` and values ``>= range_max``
         (default: ``sensor_range``) are "no return". ``movers``, an optional ``(n, 5)`` array of
-        tracked moving obstacles ``(cx, cy, vx, vy, radius)`` (m, m/s), are checked in space and
-        time over the ``dt`` seconds the move takes and ``dwell`` seconds after it.
+        tracked moving obstacles ``(cx, cy, vx, vy, radius)`` (m, m/s), or ``(n, 6)`` with the
+        radius's growth over the prediction (m/s) last, are checked in space and time over the
+        ``dt`` seconds the move takes and ``dwell`` seconds after it.
         """
         from aahp.scenario import _tuple, scan_margin_at
         from aahp.world import _array, _real
@@ -165,8 +166,8 @@ class LocalPlanner:
         discs = None
         if movers is not None:
             discs = _array(movers, "movers")
-            if discs.ndim != 2 or discs.shape[1] != 5:
-                raise _aahp.ShapeError(f"movers must have shape (n, 5), got {discs.shape}")
+            if discs.ndim != 2 or discs.shape[1] not in (5, 6):
+                raise _aahp.ShapeError(f"movers must have shape (n, 5) or (n, 6), got {discs.shape}")
         horizon = (_real(dt, "dt"), _real(dwell, "dwell"))
         status, nx, ny, nth, _, _ = self._core.step_scan(x, y, th, r, a0, inc, rmax, margin, discs, horizon)
         if status == "stuck":

@@ -34,7 +34,7 @@ DEFAULTS: dict[str, dict[str, Any]] = _aahp.defaults()
 _S, _A, _E = DEFAULTS["sensor"], DEFAULTS["astar"], DEFAULTS["episode"]
 
 SENSING = ("world", "scan")
-RECOVERY = ("none", "rotate")
+RECOVERY = ("auto", "none", "rotate")
 REPLAN = ("never", "blocked")
 PREDICT = ("auto", "linear", "none")
 #: Most lidar scans the tracker takes per step (``scan_rate`` times the step's duration, capped).
@@ -112,9 +112,14 @@ class Scenario:
         With ``predict="auto"``: seconds after a step during which the robot, were it to stop at
         the candidate, must stay clear of every predicted mover (keeps it out of an approaching
         walker's way; 0 checks the step alone).
-    recovery : {"none", "rotate"}, default "none"
-        When no candidate is feasible: end the episode as ``stuck`` (the paper), or turn in place
-        by ``recovery_turn`` and try again, at most ``recovery_turns`` times in a row.
+    recovery : {"auto", "none", "rotate"}, default "auto"
+        When no candidate is feasible: end the episode as ``stuck`` (``"none"``, the paper), or
+        recover (``"rotate"``: the best move all round, an evasive move away from tracked movers,
+        or a turn in place by ``recovery_turn``, at most ``recovery_turns`` times in a row; see
+        ``docs/planners.md``). ``"auto"`` is ``"none"`` in a world without movers (the paper's
+        tables) and ``"rotate"`` with movers, where no feasible candidate is a passing state (a
+        walker in the way), not the paper's dead end: ending there, 28 of 40 corridors of
+        ``docs/dynamic.md`` end ``stuck``.
     recovery_turn : float, default pi/4
     recovery_turns : int, default 8
     unknown : sequence of obstacles
@@ -176,7 +181,7 @@ class Scenario:
     scan_rate: float = 10.0
     track_growth: float = 0.4
     dwell: float = 2.0
-    recovery: str = "none"
+    recovery: str = "auto"
     recovery_turn: float = _E["recovery_turn"]
     recovery_turns: int = _E["recovery_turns"]
     unknown: tuple[Any, ...] = ()
@@ -194,6 +199,14 @@ class Scenario:
     traffic_loops: bool = False
     description: str = ""
     paper: dict[str, Any] = field(default_factory=dict, compare=False)
+
+    @property
+    def recovery_mode(self) -> str:
+        """The recovery in effect: ``recovery``, with ``"auto"`` resolved (``"rotate"`` with
+        movers, ``"none"`` without)."""
+        if self.recovery == "auto":
+            return "rotate" if self.movers else "none"
+        return self.recovery
 
     def __post_init__(self) -> None:
         if not isinstance(self.world, World):

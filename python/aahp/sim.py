@@ -264,6 +264,7 @@ def simulate(
     tracker = ScanTracker(sc, growth=sc.track_growth) if (scan_only and predicting) else None
     exact_movers = predicting and not scan_only and bool(sc.movers)
     horizon = dt + sc.dwell
+    rotate = sc.recovery_mode == "rotate"
     traffic_waits = bool(sc.movers) and not sc.traffic_loops
     mover_radii = [(m, _bounding_radius(m.shape, m._route[0])) for m in sc.movers] if traffic_waits else []
 
@@ -349,7 +350,7 @@ def simulate(
             status, nx, ny, nth, safety, choice = core.step(x, y, th, scene, discs, (dt, sc.dwell))
         if record and not is_apf:
             decisions.append(_decision(core, (x, y, th), choice))
-        if status == "stuck" and sc.recovery == "rotate" and not is_apf:
+        if status == "stuck" and rotate and not is_apf:
             # The way out: the best feasible candidate all round the robot (it turns to that
             # heading and moves there); failing that, a turn in place below.
             modes = ("all-round", "evade") if discs is not None and len(discs) else ("all-round",)
@@ -367,7 +368,7 @@ def simulate(
                 if record:
                     decisions.pop()  # the forward decision that found nothing; the all-round one is not recorded
         if status == "stuck":
-            if sc.recovery == "rotate" and turns < sc.recovery_turns:
+            if rotate and turns < sc.recovery_turns:
                 # Turn in place (a turn takes one step's time; movers keep moving).
                 turns += 1
                 recoveries += 1
