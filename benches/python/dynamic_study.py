@@ -163,8 +163,8 @@ class _CrowdCore:
 
     def __init__(self, inner: Any, p: CrowdAAHP, sc: Scenario) -> None:
         self.inner, self.p, self.sc = inner, p, sc
-        self.fov = sc.fov if sc.lidar_fov is None else sc.lidar_fov
-        self.rays = sc.n_rays if sc.lidar_rays is None else sc.lidar_rays
+        self.fov = sc.lidar[0]
+        self.rays = sc.lidar[1]
         self.paper = tuple(float(x) for x in p.global_weights)
         self.costs = p.global_costs._tuple()
         self.crowd_costs = (self.costs[0], self.costs[1], float(p.safety_offset), self.costs[3])
@@ -244,8 +244,8 @@ class Shadowed(Planner):
 class _ShadowCore:
     def __init__(self, sc: Scenario, primary: Any, shadows: list[Any]) -> None:
         self.sc, self.primary, self.shadows = sc, primary, shadows
-        self.fov = sc.fov if sc.lidar_fov is None else sc.lidar_fov
-        self.rays = sc.n_rays if sc.lidar_rays is None else sc.lidar_rays
+        self.fov = sc.lidar[0]
+        self.rays = sc.lidar[1]
         self.rows: list[list[float]] = []
 
     def step(self, x: float, y: float, th: float, scene: Any = None, movers: Any = None, horizon: Any = (0.0, 0.0)) -> Any:

@@ -69,15 +69,19 @@ class Scenario:
     fov : float, default pi
         Forward field of view (rad) of the candidates and of the global stage's scans.
     lidar_fov : float, optional
-        Field of view of the robot's own lidar scan (default: ``fov``); with ``sensing="scan"``
-        the robot knows only what this scan sees.
+        Field of view of the robot's own lidar scan; with ``sensing="scan"`` the robot knows only
+        what this scan sees. Default: ``fov`` with world sensing (the paper's forward scan), a
+        full circle with ``sensing="scan"`` (a robot's 2D lidar; with a forward 180-degree scan
+        it cannot see walkers coming from the side: 40% of the corridors of ``docs/dynamic.md``
+        ended in a collision). What the scan does not cover is not free: no move ends outside it.
     n_candidates : int, default 73
         Candidates on the candidate circle (2.5 degree spacing over 180 degrees; see
         ``docs/planners.md`` for the measured effect of 19, 37 and 181).
     n_rays : int, default 61
         Rays of one global-stage scan (3 degree spacing over 180 degrees).
     lidar_rays : int, optional
-        Rays of the robot's own scan (default: ``n_rays``).
+        Rays of the robot's own scan (default: ``n_rays`` with world sensing, 360 with
+        ``sensing="scan"``).
     feasibility : {"swept", "ray"}, default "swept"
         A candidate is reachable when the swept disc stays clear ("swept"), or when the ray towards
         it is free and the candidate has clearance ("ray", the paper's reading). Either way the
@@ -303,7 +307,16 @@ class Scenario:
         stand out of the chord linking their hits."""
         if self.scan_margin is not None:
             return float(self.scan_margin)
-        return scan_margin_for(self.lidar_fov or self.fov, self.lidar_rays or self.n_rays, self.step, self.robot_radius)
+        fov, rays = self.lidar
+        return scan_margin_for(fov, rays, self.step, self.robot_radius)
+
+    @property
+    def lidar(self) -> tuple[float, int]:
+        """The robot's own scan in effect: ``(field of view (rad), rays)``."""
+        scan = self.sensing == "scan"
+        fov = (2 * math.pi if scan else self.fov) if self.lidar_fov is None else self.lidar_fov
+        rays = (360 if scan else self.n_rays) if self.lidar_rays is None else self.lidar_rays
+        return float(fov), int(rays)
 
     @property
     def tolerance(self) -> float:
@@ -410,10 +423,10 @@ class Scenario:
             float(self.sensor_range),
             float(self.step),
             float(self.fov),
-            float(self.fov if self.lidar_fov is None else self.lidar_fov),
+            self.lidar[0],
             int(self.n_candidates),
             int(self.n_rays),
-            int(self.n_rays if self.lidar_rays is None else self.lidar_rays),
+            self.lidar[1],
             self.feasibility,
             self.safety_ratio,
         )

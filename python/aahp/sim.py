@@ -254,8 +254,7 @@ def simulate(
     scene = _scene(sc)
     check = _Checker(sc, scene)
     goal_blocked = scene is not None and float(scene.clearance(gx, gy)) <= sc.robot_radius and not sc.movers
-    lidar_fov = sc.fov if sc.lidar_fov is None else sc.lidar_fov
-    lidar_rays = sc.n_rays if sc.lidar_rays is None else sc.lidar_rays
+    lidar_fov, lidar_rays = sc.lidar
     scan_only = sc.sensing == "scan"
     replanner = Replanner(sc) if sc.replan == "blocked" and reference is not None else None
     current_ref = reference

@@ -131,3 +131,104 @@ impl<N: Near> Near for InflatedNear<N> {
         self.inner.segment_clear(a, b, r + self.margin)
     }
 }
+
+/// What a scan that does not go all round leaves unseen is not free: a move is feasible in
+/// `Seen` only if its end lies inside the scan's field of view (seen from the robot's position),
+/// besides being feasible in `inner`. A robot with a forward lidar does not back into space it
+/// has never looked at (measured: with a 180-degree lidar, its recovery moves backed into walls
+/// in most of 40 corridors; 1 of 40 with this rule). Requiring the whole end disc inside the field of view instead also
+/// forbids sliding sideways along a wall just ahead, and was no safer among walkers (24 against
+/// 25 of 40 reached). With a full-circle scan it is `inner` itself.
+#[derive(Debug, Clone, Copy)]
+pub struct Seen<'a, S> {
+    /// The surroundings.
+    pub inner: &'a S,
+    /// Where the scan was taken.
+    pub origin: [f64; 2],
+    /// The robot's heading (rad): `lo` and `hi` are relative to it.
+    pub heading: f64,
+    /// The first and last ray's angles relative to the heading (rad), `lo <= hi`.
+    pub lo: f64,
+    /// See `lo`.
+    pub hi: f64,
+    /// The scan goes all round: nothing is unseen.
+    pub full: bool,
+}
+
+impl<S> Seen<'_, S> {
+    fn sees(&self, b: [f64; 2]) -> bool {
+        if self.full {
+            return true;
+        }
+        let (dx, dy) = (b[0] - self.origin[0], b[1] - self.origin[1]);
+        if dx.hypot(dy) <= 1e-12 {
+            return true;
+        }
+        let rel = crate::world::wrap_angle(dy.atan2(dx) - self.heading);
+        rel >= self.lo - 1e-12 && rel <= self.hi + 1e-12
+    }
+}
+
+impl<S: Sensed> Sensed for Seen<'_, S> {
+    fn scan(&self, pose: Pose2, fov: f64, range: f64, out: &mut [f64]) {
+        self.inner.scan(pose, fov, range, out);
+    }
+
+    fn cast_ray(&self, origin: [f64; 2], angle: f64, max_range: f64) -> f64 {
+        self.inner.cast_ray(origin, angle, max_range)
+    }
+
+    fn segment_clearance(&self, a: [f64; 2], b: [f64; 2]) -> f64 {
+        self.inner.segment_clearance(a, b)
+    }
+
+    fn near(&self, center: [f64; 2], radius: f64) -> impl Near + '_ {
+        SeenNear {
+            inner: self.inner.near(center, radius),
+            seen: self,
+        }
+    }
+}
+
+struct SeenNear<'a, N, S> {
+    inner: N,
+    seen: &'a Seen<'a, S>,
+}
+
+impl<N: Near, S> Near for SeenNear<'_, N, S> {
+    fn clearance_upto(&self, p: [f64; 2], cap: f64) -> f64 {
+        self.inner.clearance_upto(p, cap)
+    }
+
+    fn segment_clear(&self, a: [f64; 2], b: [f64; 2], r: f64) -> bool {
+        self.seen.sees(b) && self.inner.segment_clear(a, b, r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_forward_scan_sees_ahead_not_behind() {
+        let w = World::new([20.0, 20.0], &[]).unwrap();
+        let seen = |full: bool| Seen {
+            inner: &w,
+            origin: [10.0, 10.0],
+            heading: std::f64::consts::FRAC_PI_2, // facing +y
+            lo: -std::f64::consts::FRAC_PI_2,
+            hi: std::f64::consts::FRAC_PI_2,
+            full,
+        };
+        let fwd = seen(false);
+        let near = fwd.near([10.0, 10.0], 2.0);
+        // Ahead, and exactly sideways (the edge rays), are seen; behind is not.
+        assert!(near.segment_clear([10.0, 10.0], [10.0, 10.5], 0.25));
+        assert!(near.segment_clear([10.0, 10.0], [10.5, 10.0], 0.25));
+        assert!(!near.segment_clear([10.0, 10.0], [10.0, 9.5], 0.25));
+        assert!(!near.segment_clear([10.0, 10.0], [10.4, 9.9], 0.25));
+        // All round: behind is as free as the world.
+        let all = seen(true);
+        assert!(all.near([10.0, 10.0], 2.0).segment_clear([10.0, 10.0], [10.0, 9.5], 0.25));
+    }
+}

@@ -25,7 +25,7 @@ pub use config::{
     Target, DEFAULT_CELL, DEFAULT_LOOKAHEAD_RANGES, MAX_CANDIDATES, MAX_RAYS, MAX_WEIGHT_VECTORS,
 };
 pub use dwa::{DwaConfig, DwaState, MAX_DWA_CHORDS, MAX_DWA_HORIZON_PERIODS, MAX_DWA_SAMPLES};
-pub use env::{Inflated, Near, Sensed};
+pub use env::{Inflated, Near, Seen, Sensed};
 pub use episode::{EpisodeConfig, MAX_STEPS};
 pub use predict::{moving_contact_time, standing_gap, MovingDisc, WithMovers, MAX_MOVING};
 pub use pursuit::PursuitConfig;
@@ -317,6 +317,21 @@ impl Planner {
             inner: &cloud,
             margin,
         };
+        let n = scan.ranges.len();
+        let last = scan.angle_min + scan.angle_increment * n.saturating_sub(1) as f64;
+        let (lo, hi) = if last >= scan.angle_min {
+            (scan.angle_min, last)
+        } else {
+            (last, scan.angle_min)
+        };
+        let seen = Seen {
+            inner: &inflated,
+            origin: [pose.x, pose.y],
+            heading: pose.theta,
+            lo,
+            hi,
+            full: n as f64 * scan.angle_increment.abs() >= std::f64::consts::TAU - 1e-9,
+        };
         // The metric is the ratio of the scan itself ("no return" counts as the full range).
         self.given_scan.clear();
         self.given_scan.extend(scan.ranges.iter().map(|&r| {
@@ -328,9 +343,9 @@ impl Planner {
         }));
         self.given_safety = Some(self.sensor.safety.of(&self.given_scan, scan.range_max));
         let out = match mode {
-            ScanMode::Forward => self.step_with_movers(&inflated, pose, movers, horizon),
-            ScanMode::AllRound => self.step_all_round(&inflated, pose, movers, horizon),
-            ScanMode::Evade => self.step_evade(&inflated, pose, movers, horizon),
+            ScanMode::Forward => self.step_with_movers(&seen, pose, movers, horizon),
+            ScanMode::AllRound => self.step_all_round(&seen, pose, movers, horizon),
+            ScanMode::Evade => self.step_evade(&seen, pose, movers, horizon),
         };
         self.given_safety = None;
         out
