@@ -229,6 +229,8 @@ mod tests {
         assert!(!near.segment_clear([10.0, 10.0], [10.4, 9.9], 0.25));
         // All round: behind is as free as the world.
         let all = seen(true);
-        assert!(all.near([10.0, 10.0], 2.0).segment_clear([10.0, 10.0], [10.0, 9.5], 0.25));
+        assert!(all
+            .near([10.0, 10.0], 2.0)
+            .segment_clear([10.0, 10.0], [10.0, 9.5], 0.25));
     }
 }
