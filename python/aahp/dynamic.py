@@ -109,6 +109,17 @@ class Mover:
         object.__setattr__(self, "_cum", tuple(cum))
 
     @property
+    def bounding_radius(self) -> float:
+        """Radius (m) of the smallest disc about the shape's centre that holds the shape (the
+        disc the planner is given for it)."""
+        shape, c = self.shape, self._route[0]
+        if isinstance(shape, Circle):
+            return float(shape.r)
+        if isinstance(shape, Rect):
+            return 0.5 * math.hypot(shape.width, shape.height)
+        return max(math.dist(p, c) for p in shape.points)
+
+    @property
     def length(self) -> float:
         """Length of the route (m): start to last waypoint, or the closed loop."""
         return self._cum[-1]

@@ -418,15 +418,16 @@ class Scenario:
         return cache[m]
 
     def _sensor(self) -> tuple[float, float, float, float, float, int, int, int, str, str]:
+        lidar_fov, lidar_rays = self.lidar
         return (
             float(self.robot_radius),
             float(self.sensor_range),
             float(self.step),
             float(self.fov),
-            self.lidar[0],
+            lidar_fov,
             int(self.n_candidates),
             int(self.n_rays),
-            self.lidar[1],
+            lidar_rays,
             self.feasibility,
             self.safety_ratio,
         )

@@ -22,7 +22,7 @@ import numpy as np
 from aahp import _aahp
 from aahp.planners import APF, Planner, planner_from_name
 from aahp.replan import Replanner
-from aahp.tracking import ScanTracker, _bounding_radius, exact_discs, wall_images
+from aahp.tracking import ScanTracker, exact_discs, wall_images
 from aahp.scenario import DEFAULTS, MAX_SCANS_PER_STEP, Scenario
 
 #: Every episode ends with exactly one of these.
@@ -265,7 +265,7 @@ def simulate(
     horizon = dt + sc.dwell
     rotate = sc.recovery_mode == "rotate"
     traffic_waits = bool(sc.movers) and not sc.traffic_loops
-    mover_radii = [(m, _bounding_radius(m.shape, m._route[0])) for m in sc.movers] if traffic_waits else []
+    mover_radii = [(m, m.bounding_radius) for m in sc.movers] if traffic_waits else []
 
     def imaged(discs: np.ndarray | None) -> np.ndarray | None:
         # Movers turn at walls: "auto" adds each disc's mirror image in the wall its course meets.
@@ -286,16 +286,21 @@ def simulate(
     # The lidar's scans between two decisions (at ``scan_rate``) feed the tracker too.
     sub = min(MAX_SCANS_PER_STEP, max(1, int(math.floor(sc.scan_rate * dt + 1e-9)))) if tracker is not None else 1
 
+    def movers_at(t: float) -> None:
+        if scene is not None and sc.movers:
+            scene.set_moving([m.shape_at(t)._flat() for m in sc.movers])
+
+    def lidar(pose: tuple[float, float, float]) -> np.ndarray:
+        return sensor.scan(pose, lidar_fov, lidar_rays, sc.sensor_range)
+
     def between(ax: float, ay: float, bx: float, by: float, bth: float, t0: float) -> None:
-        if tracker is None or sub <= 1:
+        if tracker is None:
             return
         for k in range(1, sub):
             f = k / sub
-            tk = t0 + f * dt
-            if scene is not None and sc.movers:
-                scene.set_moving([m.shape_at(tk)._flat() for m in sc.movers])
+            movers_at(t0 + f * dt)
             pk = (ax + f * (bx - ax), ay + f * (by - ay), bth)
-            tracker.observe(pk, sensor.scan(pk, lidar_fov, lidar_rays, sc.sensor_range), lidar_fov, tk)
+            tracker.observe(pk, lidar(pk), lidar_fov, t0 + f * dt)
 
     def record_pose() -> None:
         xs.append(x)
@@ -328,9 +333,8 @@ def simulate(
             outcome = "max_steps"
             reason = f"step limit {limit} reached at {_fmt(x, y)}, {dg:.2f} m from the goal"
             break
-        if scene is not None and sc.movers:
-            scene.set_moving([m.shape_at(sim_t)._flat() for m in sc.movers])
-        ranges = sensor.scan((x, y, th), lidar_fov, lidar_rays, sc.sensor_range) if (scan_only or replanner) else None
+        movers_at(sim_t)
+        ranges = lidar((x, y, th)) if (scan_only or replanner) else None
         if replanner is not None and current_ref is not None and ranges is not None:
             seen = replanner.observe((x, y, th), ranges, lidar_fov, sim_t)
             if replanner.blocked(current_ref, (x, y), seen):

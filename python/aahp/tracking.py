@@ -55,18 +55,8 @@ def exact_discs(scenario: Any, t: float, dt: float) -> np.ndarray:
     for m in scenario.movers:
         c0, c1 = m.center_at(t), m.center_at(t + dt)
         v = ((c1[0] - c0[0]) / dt, (c1[1] - c0[1]) / dt) if dt > 0 else (0.0, 0.0)
-        out.append((c0[0], c0[1], v[0], v[1], _bounding_radius(m.shape, m._route[0])))
+        out.append((c0[0], c0[1], v[0], v[1], m.bounding_radius))
     return np.asarray(out, dtype=np.float64).reshape(-1, 5)
-
-
-def _bounding_radius(shape: Any, c: tuple[float, float]) -> float:
-    from aahp.world import Circle, Rect
-
-    if isinstance(shape, Circle):
-        return float(shape.r)
-    if isinstance(shape, Rect):
-        return 0.5 * math.hypot(shape.width, shape.height)
-    return max(math.dist(p, c) for p in shape.points)
 
 
 @dataclass
@@ -90,8 +80,8 @@ class ScanTracker:
     ``settle`` s are static (a box the map does not know, a worker who stopped): they stay in the
     scan the planner sees, but are not tracked. (From a moving robot the cells at the ends of a
     box's face come and go, and give short-lived tracks; counting the neighbours of settled
-    cells as settled removed those but lost walkers next to boxes: more collisions, measured.) A cluster's centre and radius come from a circle
-    fit when it is plausible (its radius between half and twice the cluster's spread, its centre
+    cells as settled removed those but lost walkers next to boxes: more collisions, measured.)
+    A cluster's centre and radius come from a circle fit when it is plausible (its radius between half and twice the cluster's spread, its centre
     beyond the hits), otherwise from the centroid moved back by half the spread with radius 1.5
     spread. Clusters are matched one to one to the predicted tracks, nearest first, within
     ``gate`` m plus three position deviations; a track's filter (white-acceleration process noise

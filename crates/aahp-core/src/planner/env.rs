@@ -136,9 +136,9 @@ impl<N: Near> Near for InflatedNear<N> {
 /// `Seen` only if its end lies inside the scan's field of view (seen from the robot's position),
 /// besides being feasible in `inner`. A robot with a forward lidar does not back into space it
 /// has never looked at (measured: with a 180-degree lidar, its recovery moves backed into walls
-/// in most of 40 corridors; 1 of 40 with this rule). Requiring the whole end disc inside the field of view instead also
-/// forbids sliding sideways along a wall just ahead, and was no safer among walkers (24 against
-/// 25 of 40 reached). With a full-circle scan it is `inner` itself.
+/// in most of 40 corridors; 1 of 40 with this rule). Requiring the whole end disc inside the
+/// field of view instead also forbids sliding sideways along a wall just ahead, and was no safer
+/// among walkers (24 against 25 of 40 reached). With a full-circle scan it is `inner` itself.
 #[derive(Debug, Clone, Copy)]
 pub struct Seen<'a, S> {
     /// The surroundings.
@@ -155,7 +155,27 @@ pub struct Seen<'a, S> {
     pub full: bool,
 }
 
-impl<S> Seen<'_, S> {
+impl<'a, S> Seen<'a, S> {
+    /// What a scan of `n` rays taken from `pose`, the first at `angle_min` from its heading and
+    /// `angle_increment` apart, has seen of `inner`.
+    pub fn of_scan(
+        inner: &'a S,
+        pose: Pose2,
+        angle_min: f64,
+        angle_increment: f64,
+        n: usize,
+    ) -> Self {
+        let last = angle_min + angle_increment * n.saturating_sub(1) as f64;
+        Self {
+            inner,
+            origin: [pose.x, pose.y],
+            heading: pose.theta,
+            lo: angle_min.min(last),
+            hi: angle_min.max(last),
+            full: crate::world::closes_full_turn(n, angle_increment),
+        }
+    }
+
     fn sees(&self, b: [f64; 2]) -> bool {
         if self.full {
             return true;
@@ -227,6 +247,12 @@ mod tests {
         assert!(near.segment_clear([10.0, 10.0], [10.5, 10.0], 0.25));
         assert!(!near.segment_clear([10.0, 10.0], [10.0, 9.5], 0.25));
         assert!(!near.segment_clear([10.0, 10.0], [10.4, 9.9], 0.25));
+        // The same sector from a 181-ray, 1-degree scan; 360 rays over a full turn see all.
+        let deg = std::f64::consts::PI / 180.0;
+        let pose = Pose2::new(10.0, 10.0, std::f64::consts::FRAC_PI_2);
+        let s = Seen::of_scan(&w, pose, -90.0 * deg, deg, 181);
+        assert!((s.lo + 90.0 * deg).abs() < 1e-12 && (s.hi - 90.0 * deg).abs() < 1e-12 && !s.full);
+        assert!(Seen::of_scan(&w, pose, -180.0 * deg, 360.0 * deg / 359.0, 360).full);
         // All round: behind is as free as the world.
         let all = seen(true);
         assert!(all

@@ -317,21 +317,13 @@ impl Planner {
             inner: &cloud,
             margin,
         };
-        let n = scan.ranges.len();
-        let last = scan.angle_min + scan.angle_increment * n.saturating_sub(1) as f64;
-        let (lo, hi) = if last >= scan.angle_min {
-            (scan.angle_min, last)
-        } else {
-            (last, scan.angle_min)
-        };
-        let seen = Seen {
-            inner: &inflated,
-            origin: [pose.x, pose.y],
-            heading: pose.theta,
-            lo,
-            hi,
-            full: n as f64 * scan.angle_increment.abs() >= std::f64::consts::TAU - 1e-9,
-        };
+        let seen = Seen::of_scan(
+            &inflated,
+            pose,
+            scan.angle_min,
+            scan.angle_increment,
+            scan.ranges.len(),
+        );
         // The metric is the ratio of the scan itself ("no return" counts as the full range).
         self.given_scan.clear();
         self.given_scan.extend(scan.ranges.iter().map(|&r| {

@@ -654,7 +654,7 @@ impl ScanCloud {
             }
         }
         let m = hits.len();
-        let full_turn = n >= 2 && n as f64 * angle_increment.abs() >= TAU * (1.0 - 1e-9);
+        let full_turn = closes_full_turn(n, angle_increment);
         let tol = 1e-9 * (1.0 + o[0].abs().max(o[1].abs()) + range_max);
         let gap2 = link_gap * link_gap;
         let mut next: Vec<u32> = (0..m as u32).collect();
@@ -1207,6 +1207,12 @@ impl ScanCloud {
             }
         }
     }
+}
+
+/// Whether `n` rays `angle_increment` apart close a full turn (`n * |angle_increment| >= 2 pi`,
+/// to a relative 1e-9): the first and last rays are then neighbours, and nothing is unseen.
+pub fn closes_full_turn(n: usize, angle_increment: f64) -> bool {
+    n >= 2 && n as f64 * angle_increment.abs() >= TAU * (1.0 - 1e-9)
 }
 
 #[cfg(test)]

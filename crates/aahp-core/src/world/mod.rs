@@ -35,7 +35,7 @@ use parry2d_f64::na::Point2;
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 
 use crate::error::{Error, Result};
-pub use cloud::{ScanCloud, MAX_CLOUD_RAYS};
+pub use cloud::{closes_full_turn, ScanCloud, MAX_CLOUD_RAYS};
 pub use raycast::MAX_SCAN_RAYS;
 pub use scene::{moving_contact, moving_distance, Dynamic, Scene, MAX_DYNAMIC};
 use shapes::{Shape, BOX_MARGIN};
