@@ -6,6 +6,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import dataclasses
 import doctest
+import hashlib
 import importlib
 import json
 import math
@@ -270,6 +271,42 @@ def test_a_dying_dask_worker_is_retried_then_reported(scenarios, dask_client):
     df = sweep(scs, ["apf", Crash(crash_on=scs[0].name)], executor=dask_client.get_executor(), progress=False)
     assert list(df["outcome"] == "error") == [False, True, False, False]
     assert "KilledWorker" in df["reason"][1] and df.attrs["failed"] == 1
+
+
+class KilledWorker(Exception):
+    """Named as Dask's: the sweep tells a dead worker by the exception's name."""
+
+
+class KeyedExecutor(SerialExecutor):
+    """Keys each task by a hash of its arguments and keeps the futures, as Dask does (``pure=True``).
+
+    The first task that holds episode 1 fails as if its worker had died (an innocent episode queued
+    on a worker that a crashing one killed); any submission whose arguments hash the same is given
+    the stored failure back."""
+
+    def __init__(self) -> None:
+        self.futures: dict[bytes, cf.Future] = {}
+        self.killed = False
+
+    def submit(self, fn, /, *args, **kwargs):  # type: ignore[override]
+        key = hashlib.sha256(pickle.dumps(args)).digest()
+        if key not in self.futures:
+            if not self.killed and any(t == 1 for t, _, _ in args[0].tasks):
+                self.killed = True
+                fut: cf.Future = cf.Future()
+                fut.set_exception(KilledWorker("4 workers died while trying to run it"))
+                self.futures[key] = fut
+            else:
+                self.futures[key] = super().submit(fn, *args, **kwargs)
+        return self.futures[key]
+
+
+def test_a_retry_is_a_new_task_to_an_executor_that_keys_tasks_by_their_arguments(scenarios):
+    # CI once failed here on Dask: the retry of an innocent episode had the same key as its first
+    # attempt, and the scheduler gave back the stored KilledWorker.
+    df = sweep(scenarios[:1], ["apf", "aahp"], executor=KeyedExecutor(), progress=False)
+    assert list(df["outcome"]) == [aahp.simulate(scenarios[0], p).outcome for p in ("apf", "aahp")]
+    assert df.attrs["failed"] == 0
 
 
 def test_a_given_process_pool_that_breaks_is_replaced_and_left_to_its_owner(scenarios):

@@ -318,6 +318,9 @@ class _Batch:
     scenarios: list[Scenario]
     planners: list[Planner]
     tasks: list[tuple[int, int, int]]  # (task id, scenario index, planner index)
+    # Unique per submission. Dask keys a task by a hash of its arguments: without this, a retry of a
+    # batch whose worker died would be the same task, and could be answered with the stored failure.
+    submission: str = ""
 
 
 def _astar(sc: Scenario) -> dict[str, float]:
@@ -606,19 +609,21 @@ class _Run:
         self.own = executor is None  # whether this sweep shuts the executor down
         self.ex: cf.Executor = local_executor() if executor is None else executor
         self.cap = _capacity(self.ex)
+        self.run_id = uuid.uuid4().hex
 
-    def payload(self, batch: list[tuple[int, int, int]]) -> _Batch:
+    def payload(self, batch: list[tuple[int, int, int]], attempt: int) -> _Batch:
         sis = list(dict.fromkeys(si for _, si, _ in batch))
         pis = list(dict.fromkeys(pi for _, _, pi in batch))
         return _Batch(
             [self.scs[si] for si in sis],
             [self.entries[pi].planner for pi in pis],
             [(t, sis.index(si), pis.index(pi)) for t, si, pi in batch],
+            f"{self.run_id}/{attempt}",
         )
 
     def submit(self, batch: list[tuple[int, int, int]], attempt: int) -> None:
         try:
-            fut = self.ex.submit(_run_batch, self.payload(batch))
+            fut = self.ex.submit(_run_batch, self.payload(batch, attempt))
         except cf.BrokenExecutor:
             if not isinstance(self.ex, cf.ProcessPoolExecutor):
                 raise SweepError(f"the executor is broken ({type(self.ex).__name__}); finished batches are stored") from None
@@ -630,7 +635,7 @@ class _Run:
             if self.own:
                 self.ex.shutdown(wait=False, cancel_futures=True)
             self.ex, self.own = local_executor(self.cap), True  # the new pool is ours to shut down
-            fut = self.ex.submit(_run_batch, self.payload(batch))
+            fut = self.ex.submit(_run_batch, self.payload(batch, attempt))
         self.inflight[fut] = (batch, attempt)
 
     def execute(self, tasks: list[tuple[int, int, int]], batch_size: int | None, bar: Any) -> tuple[dict[int, dict[str, Any]], int]:
