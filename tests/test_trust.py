@@ -141,7 +141,30 @@ def test_defaults_come_from_the_core() -> None:
     sc = aahp.scenario("four_obstacles")
     assert sc.robot_radius == d["sensor"]["robot_radius"] and sc.n_candidates == d["sensor"]["n_candidates"]
     assert aahp.Costs().rot_offset == d["costs"]["rot_offset"] and aahp.APF().k_rep == d["apf"]["k_rep"]
-    assert aahp.Scenario.__dataclass_fields__["astar_resolution"].default == d["astar"]["resolution"]
+    # the paper's 1 m robot gets the core's A* grid; smaller robots a grid scaled to them
+    assert sc.astar_grid == (d["astar"]["resolution"], d["astar"]["margin"])
+
+
+def test_the_a_star_grid_scales_with_a_small_robot() -> None:
+    # A 0.6 m door in a wall: a 0.2 m robot fits. The paper's grid (0.5 m cells inflated by
+    # r + 0.25 m, then its fallbacks: no margin, 0.25 m cells) closes it; the default grid of a
+    # 0.2 m robot (0.1 m cells, 0.05 m margin) keeps it.
+    w = aahp.World(size=(12, 8), obstacles=[aahp.Rect(5.8, 0, 6.2, 3.7), aahp.Rect(5.8, 4.3, 6.2, 8)])
+    sc = aahp.Scenario(w, (2, 4, 0), (10, 4), robot_radius=0.2, sensor_range=3.5, step_length=0.5)
+    assert sc.astar_grid == (0.1, 0.05)
+    path = np.asarray(sc.reference_path().path)
+    assert np.interp(6.0, path[:, 0], path[:, 1]) == pytest.approx(4.0, abs=0.2)  # through the door
+    assert aahp.simulate(sc, "aahp").outcome == "reached"
+    paper_grid = dataclasses.replace(sc, astar_resolution=0.5, astar_margin=0.25)
+    with pytest.raises(aahp.UnreachableError):
+        paper_grid.reference_path()
+    # derived once: replace keeps the grid in effect unless told to derive it again
+    big = dataclasses.replace(sc, robot_radius=0.3)
+    assert big.astar_grid == (0.1, 0.05)
+    assert dataclasses.replace(sc, robot_radius=0.3, astar_resolution=None, astar_margin=None).astar_grid == (0.15, 0.075)
+    # never finer than the map's own cells
+    g = aahp.World.from_grid(np.zeros((40, 40), bool), resolution=0.25)
+    assert aahp.Scenario(g, (1, 1, 0), (9, 9), robot_radius=0.2, step_length=0.5).astar_grid == (0.25, 0.05)
 
 
 def test_a_step_too_small_for_the_map_is_refused() -> None:

@@ -354,7 +354,7 @@ class APF(Planner):
             return None
         margin = self.influence if self.path_margin is None else self.path_margin
         try:
-            return scenario.reference_path(margin=max(margin, scenario.astar_margin)).path
+            return scenario.reference_path(margin=max(margin, scenario.astar_grid[1])).path
         except _aahp.UnreachableError:
             return scenario.reference_path().path
 

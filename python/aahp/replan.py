@@ -55,10 +55,10 @@ class Replanner:
 
     def __post_init__(self) -> None:
         sc = self.scenario
-        self.res = float(sc.astar_resolution)
+        self.res = sc.astar_grid[0]
         self.origin = sc.world.origin
         self.tolerance = max(0.75 * self.res, 1e-6)
-        self.reach = sc.robot_radius + sc.astar_margin
+        self.reach = sc.robot_radius + sc.astar_grid[1]
 
     def observe(self, pose: tuple[float, float, float], ranges: np.ndarray, fov: float, t: float) -> np.ndarray:
         """Record the hits of one scan the map does not explain; returns them as chords
@@ -125,7 +125,7 @@ class Replanner:
         sc = self.scenario
         world = self._world()
         ref = _aahp.plan_reference_path(
-            world._core, pos, sc.goal, sc.robot_radius, sc.astar_resolution, sc.astar_margin, sc.astar_shortcut
+            world._core, pos, sc.goal, sc.robot_radius, self.res, sc.astar_grid[1], sc.astar_shortcut
         )
         if ref is None:
             return None

@@ -20,7 +20,7 @@ import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -142,10 +142,16 @@ class Scenario:
         (default: ``step_length``); "reached" always means the robot stands on the goal.
     max_steps : int, optional
         Step limit (default: 20 times the straight-line distance over ``step_length``, at least 200).
-    astar_resolution : float, default 0.5
-        Cell size (m) of the A* grid.
-    astar_margin : float, default 0.25
-        Inflation beyond the robot radius (m) of the A* grid.
+    astar_resolution : float, optional
+        Cell size (m) of the A* grid. Default: ``min(0.5, robot_radius / 2)``, never finer than
+        the map's own cells (occupancy-grid worlds): 0.5 m for the paper's 1 m robot, 0.1 m for a
+        0.2 m one (the paper's grid, even at its fallbacks of no margin and half the cell size,
+        closes 0.6 m doors that a 0.2 m robot drives through).
+    astar_margin : float, optional
+        Inflation beyond the robot radius (m) of the A* grid. Default: ``min(0.25,
+        robot_radius / 4)`` (0.25 m for the paper's robot). Both are derived once, at
+        construction: ``dataclasses.replace(sc, robot_radius=...)`` keeps the values in effect
+        unless it also passes ``astar_resolution=None, astar_margin=None``.
     astar_shortcut : bool, default True
         Planners follow the line-of-sight shortcut of the grid path (the "A* Path" row always
         reports the grid path).
@@ -195,8 +201,8 @@ class Scenario:
     stop_on_collision: bool = True
     goal_tolerance: float | None = None
     max_steps: int | None = None
-    astar_resolution: float = _A["resolution"]
-    astar_margin: float = _A["margin"]
+    astar_resolution: float | None = None  # a float after construction (derived from robot_radius)
+    astar_margin: float | None = None  # likewise
     astar_shortcut: bool = _A["shortcut"]
     loop_cell: float | None = None
     loop_visits: int = _E["loop_visits"]
@@ -218,7 +224,15 @@ class Scenario:
         set_ = object.__setattr__
         set_(self, "start", _tuple("start", self.start, 3))
         set_(self, "goal", _tuple("goal", self.goal, 2))
-        for name in ("robot_radius", "sensor_range", "fov", "astar_resolution", "robot_speed", "recovery_turn"):
+        _positive("robot_radius", self.robot_radius)
+        if self.astar_resolution is None:
+            res = min(float(_A["resolution"]), self.robot_radius / 2)
+            if self.world.grid is not None:
+                res = max(res, float(self.world.grid.resolution))
+            set_(self, "astar_resolution", res)
+        if self.astar_margin is None:
+            set_(self, "astar_margin", min(float(_A["margin"]), self.robot_radius / 4))
+        for name in ("sensor_range", "fov", "astar_resolution", "robot_speed", "recovery_turn"):
             _positive(name, getattr(self, name))
         _non_negative("astar_margin", self.astar_margin)
         if self.scan_margin is not None:
@@ -255,7 +269,7 @@ class Scenario:
         except _aahp.AahpError as e:
             raise _aahp.ScenarioError(str(e)) from None
         # A step too small for the map: the A* grid and the loop detector lose their meaning.
-        if self.step_length is not None and self.step_length < 0.5 * self.astar_resolution:
+        if self.step_length is not None and self.step_length < 0.5 * self.astar_grid[0]:
             raise _aahp.ScenarioError(
                 f"step_length: {self.step_length} m is less than half the A* resolution ({self.astar_resolution} m)"
             )
@@ -294,6 +308,11 @@ class Scenario:
         set_(self, "_truth", None)
 
     # -- derived values -------------------------------------------------------------------------
+
+    @property
+    def astar_grid(self) -> tuple[float, float]:
+        """The A* grid in effect: ``(astar_resolution, astar_margin)``, defaults derived."""
+        return cast(float, self.astar_resolution), cast(float, self.astar_margin)
 
     @property
     def step(self) -> float:
@@ -353,9 +372,9 @@ class Scenario:
 
         - ``step_length``: ``max(2 * radius, lidar_range / 7)`` capped at ``lidar_range``
           (0.5 m for a 0.2 m robot with a 3.5 m lidar);
-        - ``astar_resolution``: ``radius / 2``, but never finer than the map's own cells
-          (occupancy-grid worlds);
-        - ``astar_margin``: ``radius / 4``; ``loop_cell``: the step; ``goal_tolerance``: the step;
+        - ``astar_resolution`` and ``astar_margin``: the defaults of any scenario (``radius / 2``,
+          never finer than the map's own cells, and ``radius / 4``, for a radius up to 1 m);
+        - ``loop_cell``: the step; ``goal_tolerance``: the step;
         - ``recovery="rotate"`` and a 360-degree lidar (``lidar_fov=2*pi``, one ray per degree).
 
         >>> import aahp
@@ -368,15 +387,10 @@ class Scenario:
         _positive("lidar_range", lidar_range)
         r, lr = float(radius), float(lidar_range)
         step = min(max(2 * r, lr / 7), lr) if step_length is None else step_length
-        res = r / 2
-        if world.grid is not None:
-            res = max(res, float(world.grid.resolution))
         kw: dict[str, Any] = dict(
             robot_radius=r,
             sensor_range=lr,
             step_length=step,
-            astar_resolution=res,
-            astar_margin=r / 4,
             loop_cell=step if isinstance(step, (int, float)) else None,
             recovery="rotate",
             lidar_fov=2 * math.pi,
@@ -397,7 +411,8 @@ class Scenario:
         UnreachableError
             When the goal cannot be reached on the inflated A* grid.
         """
-        m = float(self.astar_margin if margin is None else margin)
+        res, default_margin = self.astar_grid
+        m = float(default_margin if margin is None else margin)
         cache: dict[float, _Reference] = self._references  # type: ignore[attr-defined]
         if m not in cache:
             ref = _aahp.plan_reference_path(
@@ -405,7 +420,7 @@ class Scenario:
                 self.start[:2],
                 self.goal,
                 self.robot_radius,
-                self.astar_resolution,
+                res,
                 m,
                 self.astar_shortcut,
             )

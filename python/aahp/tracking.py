@@ -113,7 +113,7 @@ class ScanTracker:
     def _clusters(self, pose: tuple[float, float, float], ranges: np.ndarray, fov: float, t: float) -> list[tuple[np.ndarray, float]]:
         sc = self.scenario
         n = len(ranges)
-        idx, pts = unexplained_hits(sc, pose, ranges, fov, max(0.75 * sc.astar_resolution, 2 * sc.margin, 1e-6))
+        idx, pts = unexplained_hits(sc, pose, ranges, fov, max(0.75 * sc.astar_grid[0], 2 * sc.margin, 1e-6))
         if self.settle > 0 and len(pts):
             keep = np.ones(len(pts), bool)
             cells = self._cells
