@@ -315,7 +315,7 @@ impl Planner {
         )?;
         let inflated = Inflated {
             inner: &cloud,
-            margin,
+            margin: escape_margin(&cloud, pose, self.sensor.robot_radius, margin),
         };
         let seen = Seen::of_scan(
             &inflated,
@@ -611,6 +611,22 @@ impl Planner {
     }
 }
 
+/// The scan margin one decision uses: `margin`, but never as much as the robot's own clearance
+/// in the scan beyond its radius. A move is feasible when the swept disc keeps `r + margin` from
+/// every hit, its start included; a robot that a new scan shows within the margin of a wall (the
+/// previous scan's hits were sparser there) would find every move infeasible, even one straight
+/// away from the wall, and end `stuck` beside a wall it is not touching (measured: 8 of 60
+/// walker-and-box episodes on the ROS maps at 0.2-0.3 m). The margin then shrinks to just under
+/// that clearance, so the moves that keep at least the clearance the robot has stay feasible.
+fn escape_margin(cloud: &ScanCloud, pose: Pose2, radius: f64, margin: f64) -> f64 {
+    let c = cloud.clearance_upto([pose.x, pose.y], radius + margin);
+    if c > radius + margin {
+        margin
+    } else {
+        (0.99 * (c - radius)).clamp(0.0, margin)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -784,6 +800,79 @@ mod tests {
             assert_eq!([s.pose.x, s.pose.y], c.points[i]);
             assert_eq!(s.pose.theta, c.headings[i]);
             assert!(world.segment_clearance([10.0, 30.0], c.points[i]) > 1.0);
+        }
+    }
+
+    /// A 0.2 m robot with a 3.5 m, 360-ray lidar and 0.5 m steps, heading along a wall at
+    /// `y = 0` (the wall's face) that it clears by `gap` beyond its radius; the goal ahead.
+    fn beside_a_wall(gap: f64) -> (World, Planner, Pose2, Vec<f64>) {
+        let wall = Obstacle::Rect {
+            min: [0.0, -1.0],
+            max: [20.0, 0.0],
+        };
+        let world = World::new([20.0, 10.0], &[wall]).unwrap();
+        let sensor = SensorConfig {
+            robot_radius: 0.2,
+            range: 3.5,
+            step: 0.5,
+            lidar_fov: std::f64::consts::TAU,
+            lidar_rays: 360,
+            ..SensorConfig::default()
+        };
+        let goal = [18.0, 0.2 + gap];
+        let p = Planner::new(sensor, Method::Ahp(AhpConfig::default()), goal, None).unwrap();
+        let pose = Pose2::new(5.0, 0.2 + gap, 0.0);
+        let inc = std::f64::consts::TAU / 360.0;
+        let ranges = (0..360)
+            .map(|i| {
+                world.cast_ray(
+                    [pose.x, pose.y],
+                    -std::f64::consts::PI + i as f64 * inc,
+                    3.5,
+                )
+            })
+            .collect();
+        (world, p, pose, ranges)
+    }
+
+    #[test]
+    fn a_robot_inside_the_scan_margin_can_still_leave() {
+        // 4 mm from the wall with a 2 cm margin: every move starts inside the margin. Before the
+        // margin gave way to the robot's own clearance, every move was infeasible (`stuck` beside
+        // a wall it does not touch); now the moves that keep its clearance stay feasible.
+        let (world, mut p, pose, ranges) = beside_a_wall(0.004);
+        let scan = LaserScan {
+            angle_min: -std::f64::consts::PI,
+            angle_increment: std::f64::consts::TAU / 360.0,
+            ranges: &ranges,
+            range_max: 3.5,
+        };
+        for mode in [ScanMode::Forward, ScanMode::AllRound] {
+            let s = p
+                .step_scan(pose, scan, 0.02, &[], [0.5, 0.0], mode)
+                .unwrap();
+            assert_eq!(s.status, StepStatus::Moved, "{mode:?}");
+            let c = world.segment_clearance([pose.x, pose.y], [s.pose.x, s.pose.y]);
+            assert!(c > 0.2 + 0.99 * 0.004 - 1e-9, "{mode:?}: {c}");
+        }
+    }
+
+    #[test]
+    fn the_scan_margin_is_kept_while_the_robot_clears_it() {
+        for (gap, want) in [(0.5, 0.02), (0.021, 0.02)] {
+            let (_, _, pose, ranges) = beside_a_wall(gap);
+            let inc = std::f64::consts::TAU / 360.0;
+            let cloud =
+                ScanCloud::from_scan(pose, -std::f64::consts::PI, inc, &ranges, 3.5, 0.4).unwrap();
+            assert_eq!(escape_margin(&cloud, pose, 0.2, 0.02), want, "gap {gap}");
+        }
+        for gap in [0.015, 0.004, 0.0005] {
+            let (_, _, pose, ranges) = beside_a_wall(gap);
+            let inc = std::f64::consts::TAU / 360.0;
+            let cloud =
+                ScanCloud::from_scan(pose, -std::f64::consts::PI, inc, &ranges, 3.5, 0.4).unwrap();
+            let m = escape_margin(&cloud, pose, 0.2, 0.02);
+            assert!((m - 0.99 * gap).abs() < 1e-9, "gap {gap}: {m}");
         }
     }
 
