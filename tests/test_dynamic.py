@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import matplotlib
 
@@ -18,7 +19,8 @@ import pytest  # noqa: E402
 
 import aahp  # noqa: E402
 from aahp import plotting  # noqa: E402
-from aahp.dynamic_worlds import corridor_crossing, factory_workers, scenario_to_toml  # noqa: E402
+from aahp.dynamic_worlds import corridor_crossing, factory_workers, rosmap_walkers, scenario_to_toml  # noqa: E402
+from aahp.random_maps import random_scenario  # noqa: E402
 from aahp.scenario import scenario_from_dict  # noqa: E402
 
 
@@ -239,6 +241,59 @@ def test_baselines_run_on_the_dynamic_scenarios(planner: str, make) -> None:
     assert (res.outcome == "collision") == (res.collisions > 0)
     assert res.success or res.reason
     assert res.min_clearance >= 0.0
+
+
+# ---- walkers on the ROS maps ------------------------------------------------------------------------------
+
+ROSMAPS = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "rosmaps"
+needs_rosmaps = pytest.mark.skipif(not ROSMAPS.is_dir(), reason="shared/data is absent")
+
+
+def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    u = np.clip(np.dot(p - a, ab) / max(np.dot(ab, ab), 1e-300), 0.0, 1.0)
+    return float(np.hypot(*(a + u * ab - p)))
+
+
+@needs_rosmaps
+def test_rosmap_walkers_look_as_documented() -> None:
+    boxes = 0
+    for seed in range(12):
+        sc, base = rosmap_walkers(seed), random_scenario("rosmaps", seed)
+        assert sc.name == f"rosmap_walkers-{seed:04d}" and sc.sensing == "scan"
+        assert (sc.world, sc.start, sc.goal, sc.robot_radius, sc.sensor_range, sc.step) == (
+            base.world, base.start, base.goal, base.robot_radius, base.sensor_range, base.step)
+        assert 2 <= len(sc.movers) <= 6
+        ref = np.asarray(sc.reference_path().path)
+        for m in sc.movers:
+            assert isinstance(m.shape, aahp.Circle) and m.shape.r == 0.25 and 0.3 <= m.speed <= 1.0
+            route = np.asarray([(m.shape.cx, m.shape.cy), *m.waypoints])
+            # walkers walk the map's free space: every leg of the route clears the walls
+            for a, b in zip(route[:-1], route[1:]):
+                assert float(sc.world.segment_clearance(a, b)) > 0.25
+            ends = route[[0, -1]]
+            assert min(np.hypot(*(ref - e).T).min() for e in ends) <= 4.0  # near the robot's route
+        for box in sc.unknown:
+            boxes += 1
+            c = np.array([(box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2])
+            h = (box.x1 - box.x0) / 2
+            assert 0.15 <= h <= 0.3 and box.y1 - box.y0 == pytest.approx(2 * h)
+            assert min(_segment_distance(c, a, b) for a, b in zip(ref[:-1], ref[1:])) < 1e-9  # on the route
+            assert float(sc.world.clearance(c)) >= h * math.sqrt(2) + 2 * sc.robot_radius + 0.3
+    assert boxes >= 3
+    assert [m.waypoints for m in rosmap_walkers(5).movers] == [m.waypoints for m in rosmap_walkers(5).movers]
+    assert random_scenario("rosmap_walkers", 5).movers == rosmap_walkers(5).movers
+
+
+@needs_rosmaps
+def test_aahp_with_scan_sensing_gets_through_walkers_on_the_ros_maps() -> None:
+    # Seeds 0-19, a setting-free check of docs/dynamic.md "Walkers on the ROS maps". Before the
+    # scan margin gave way to the robot's own clearance, 4 of these ended stuck beside a wall.
+    res = [aahp.simulate(rosmap_walkers(s), "aahp") for s in range(20)]
+    outcomes = [r.outcome for r in res]
+    assert outcomes.count("reached") >= 17, outcomes
+    assert sum(r.collisions > 0 for r in res) <= 1
+    assert not any(r.outcome == "stuck" and "no feasible candidate" in r.reason for r in res)
 
 
 # ---- plots ----------------------------------------------------------------------------------------------

@@ -185,6 +185,72 @@ def dynamic(seed: int, density: str | None = None, sensing: str = "scan") -> Sce
     raise _aahp.ScenarioError(f"dynamic: no valid layout for seed {seed}")
 
 
+def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None, sensing: str = "scan") -> Scenario:
+    """Walkers on a real building map: problem ``seed`` of ``random_scenarios("rosmaps", ...)``
+    (the same map, start, goal and 0.2-0.3 m robot, with its 3.5 m, 360-ray lidar and 0.5 m
+    steps) with ``n_walkers`` (default 2-6) people walking to and fro along A* routes of the map
+    between free points within 4 m of the robot's route (discs of 0.25 m, 0.3-1.0 m/s), and a box of
+    0.3-0.6 m that the map does not know dropped on the robot's A* route where the robot can
+    still pass it (its centre clears the walls by its half-diagonal plus the robot's diameter
+    plus 0.3 m; on maps with no such place, as the TurtleBot3 sandbox, there is no box). Scan
+    sensing by default.
+
+    >>> sc = rosmap_walkers(0)
+    >>> 2 <= len(sc.movers) <= 6, len(sc.unknown), sc.sensing
+    (True, 1, 'scan')
+    """
+    from aahp.random_maps import _free_point, _rosmap_problem
+
+    base, path = _rosmap_problem(seed, data_dir)
+    world, r = base.world, base.robot_radius
+    ref = np.asarray(base.reference_path().path)
+    seg = np.hypot(*np.diff(ref, axis=0).T)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+
+    def on_route(u: float) -> np.ndarray:
+        s = u * cum[-1]
+        k = min(int(np.searchsorted(cum, s, side="right")) - 1, len(seg) - 1)
+        return ref[k] + (s - cum[k]) / max(seg[k], 1e-12) * (ref[k + 1] - ref[k])
+
+    for attempt in range(100):
+        rng = _rng("rosmap_walkers", seed, attempt)
+        n = rng.randint(2, 6) if n_walkers is None else int(n_walkers)
+        movers: list[Mover] = []
+        for _ in range(400):
+            if len(movers) == n:
+                break
+            a, b = np.array(_free_point(path, rng)), np.array(_free_point(path, rng))
+            if not 2.0 <= math.dist(a, b) <= 15.0 or math.dist(a, base.start[:2]) < 1.5:
+                continue
+            if min(np.hypot(*(ref - a).T).min(), np.hypot(*(ref - b).T).min()) > 4.0:  # near the robot's route
+                continue
+            if (np.asarray(world.clearance(np.array([a, b]))) < 0.4).any():
+                continue
+            try:
+                route = Scenario(world, (*a, 0.0), tuple(b), robot_radius=0.3).reference_path().path
+            except _aahp.AahpError:
+                continue
+            wps = [(float(x), float(y)) for x, y in np.asarray(route)[1:]]
+            movers.append(Mover(Circle(float(a[0]), float(a[1]), 0.25), waypoints=wps, speed=rng.uniform(0.3, 1.0),
+                                offset=rng.uniform(0.0, 10.0), name=f"walker {len(movers)}"))
+        h = 0.5 * rng.uniform(0.3, 0.6)
+        box = None
+        for _ in range(40):
+            cx, cy = on_route(rng.uniform(0.3, 0.7))
+            if float(world.clearance((cx, cy))) >= h * math.sqrt(2) + 2 * r + 0.3:
+                box = Rect(cx - h, cy - h, cx + h, cy + h)
+                break
+        try:
+            sc = dataclasses.replace(base, name=scenario_name("rosmap_walkers", seed), unknown=(box,) if box else (),
+                                     movers=tuple(movers), sensing=sensing,
+                                     description=f"{base.description}; {len(movers)} walkers, {'a box' if box else 'no box'} not on the map")
+        except _aahp.ScenarioError:
+            continue
+        if len(movers) == n and world_clear(sc, sc.goal):
+            return sc
+    raise _aahp.ScenarioError(f"rosmap_walkers: no valid layout for seed {seed}")
+
+
 def _fmt(v: Any) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
@@ -255,5 +321,6 @@ def scenario_to_toml(sc: Scenario) -> str:
 
 register_kind("dynamic", lambda seed, **kw: dynamic(seed, **kw), replace=True)
 register_kind("corridor_crossing", lambda seed, **kw: corridor_crossing(seed, **kw), replace=True)
+register_kind("rosmap_walkers", lambda seed, **kw: rosmap_walkers(seed, **kw), replace=True)
 
 __all__ = ["DENSITIES", "FACTORY_AISLES", "SMALL_ROBOT", "corridor_crossing", "dynamic", "factory_workers", "scenario_to_toml"]

@@ -327,6 +327,11 @@ def _free_point(path: str, rng: random.Random) -> tuple[float, float]:
 
 def _rosmaps(seed: int, data_dir: str | os.PathLike[str] | None = None) -> Scenario:
     """Map ``seed`` of kind ``"rosmaps"``: a random start/goal pair on one of the ROS maps."""
+    return _rosmap_problem(seed, data_dir)[0]
+
+
+def _rosmap_problem(seed: int, data_dir: str | os.PathLike[str] | None = None) -> tuple[Scenario, str]:
+    """Map ``seed`` of kind ``"rosmaps"`` and the path of its map file."""
     # Maps whose cells are coarser than the robot's steps are left out: a 0.5 m step across 1 m
     # cells (TenByTen, a 10 x 10 m unit-test map) is not a map a robot of this size would use.
     maps = [m for m in _files("rosmaps", "rosmaps", "*.yaml", data_dir) if _cell(_ros_world(str(m))) <= STEP_LENGTH]
@@ -353,7 +358,7 @@ def _rosmaps(seed: int, data_dir: str | os.PathLike[str] | None = None) -> Scena
             description=f"{m.stem}: ({sx:.2f}, {sy:.2f}) -> ({goal[0]:.2f}, {goal[1]:.2f}), r = {r:.3f} m, attempt {attempt}",
         )
         if _reachable(sc):
-            return _with_heading(sc)
+            return _with_heading(sc), str(m)
     raise AssertionError("unreachable")  # pragma: no cover
 
 

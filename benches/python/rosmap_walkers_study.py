@@ -1,0 +1,87 @@
+"""Walkers and a box the map does not know on real building maps (``docs/dynamic.md``,
+"Walkers on the ROS maps").
+
+Runs ``rosmap_walkers(seed)`` worlds (the ROS-map problems of ``random_scenarios("rosmaps", ...)``:
+a 0.2-0.3 m robot with a 3.5 m, 360-ray lidar and 0.5 m steps, plus 2-6 walkers on A* routes of
+the map and a box on the robot's route) for AAHP with scan and with world sensing, its two
+ablations and the baselines, on held-out seeds never used while choosing any setting. Prints a
+Markdown table with Wilson 95% intervals.
+
+Usage::
+
+    python benches/python/rosmap_walkers_study.py [--seeds N] [--first S]
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import concurrent.futures as cf
+import dataclasses
+import time
+
+import numpy as np
+
+import aahp
+from aahp.claims import wilson
+from aahp.dynamic_worlds import rosmap_walkers
+
+ROWS = {
+    "AAHP, scan sensing": ("aahp", {}),
+    "AAHP, world sensing": ("aahp", {"sensing": "world"}),
+    "AAHP, scan, replan=blocked": ("aahp", {"replan": "blocked"}),
+    "AHP with W_obj1 on the A* target (fixed weights), scan": ("ahp-astar", {}),
+    "pure pursuit of the A* path, scan": ("pure-pursuit", {}),
+    "DWA, scan": ("dwa", {}),
+}
+
+
+def _run(args: tuple[int, str, dict]) -> tuple[str, bool, float, str]:
+    seed, planner, kw = args
+    sc = dataclasses.replace(rosmap_walkers(seed), **kw)
+    r = aahp.simulate(sc, planner)
+    return r.outcome, r.collisions > 0, r.time, sc.description.split(":")[0]
+
+
+def _row(name: str, seeds: range, planner: str, kw: dict, ex: cf.Executor) -> tuple[str, list]:
+    res = list(ex.map(_run, [(s, planner, kw) for s in seeds], chunksize=4))
+    n = len(res)
+    c = collections.Counter(o for o, _, _, _ in res)
+    reached = c["reached"]
+    coll = sum(h for _, h, _, _ in res)
+    t = np.median([tt for o, _, tt, _ in res if o == "reached"]) if reached else float("nan")
+    lo, hi = wilson(reached, n)
+    clo, chi = wilson(coll, n)
+    other = ", ".join(f"{k} {v}" for k, v in sorted(c.items()) if k not in ("reached", "collision"))
+    line = (f"| {name} | {100 * reached / n:.1f} ({100 * lo:.1f}-{100 * hi:.1f}) | "
+            f"{100 * coll / n:.1f} ({100 * clo:.1f}-{100 * chi:.1f}) | {t:.1f} | {other or '-'} |")
+    return line, res
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=200, help="number of worlds (default: %(default)s)")
+    ap.add_argument("--first", type=int, default=20000, help="first seed (default: %(default)s, held out)")
+    a = ap.parse_args()
+    seeds = range(a.first, a.first + a.seeds)
+    t0 = time.time()
+    print(f"{a.seeds} worlds, seeds {seeds.start}-{seeds.stop - 1}\n")
+    print("| planner | reached % (95% CI) | collision % (95% CI) | median time to goal (s) | other outcomes |")
+    print("|---|---|---|---|---|")
+    per_map: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
+    with cf.ProcessPoolExecutor(2) as ex:
+        for name, (planner, kw) in ROWS.items():
+            line, res = _row(name, seeds, planner, kw, ex)
+            print(line, flush=True)
+            if name == "AAHP, scan sensing":
+                for o, hit, _, m in res:
+                    per_map[m]["worlds"] += 1
+                    per_map[m]["reached"] += o == "reached"
+                    per_map[m]["collided"] += hit
+    print("\nAAHP with scan sensing, per map: " + "; ".join(
+        f"{m}: {c['reached']}/{c['worlds']} reached, {c['collided']} collided" for m, c in sorted(per_map.items())))
+    print(f"\n({time.time() - t0:.0f} s, 2 worker processes)")
+
+
+if __name__ == "__main__":
+    main()
