@@ -287,8 +287,10 @@ def test_rosmap_walkers_look_as_documented() -> None:
 
 @needs_rosmaps
 def test_aahp_with_scan_sensing_gets_through_walkers_on_the_ros_maps() -> None:
-    # Seeds 0-19, a setting-free check of docs/dynamic.md "Walkers on the ROS maps". Before the
-    # scan margin gave way to the robot's own clearance, 4 of these ended stuck beside a wall.
+    # Seeds 0-19 (development seeds of docs/dynamic.md "Walkers on the ROS maps"): 18 reach the
+    # goal and 1 collides. With the evasive move ranked by the grown discs alone, 15 reached and
+    # 3 collided; none may end stuck beside a wall it does not touch (the scan margin gives way
+    # to the robot's own clearance).
     res = [aahp.simulate(rosmap_walkers(s), "aahp") for s in range(20)]
     outcomes = [r.outcome for r in res]
     assert outcomes.count("reached") >= 17, outcomes
