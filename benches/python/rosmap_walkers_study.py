@@ -58,6 +58,21 @@ def _row(name: str, seeds: range, planner: str, kw: dict, ex: cf.Executor) -> tu
     return line, res
 
 
+BASE = "AAHP, scan sensing"
+
+
+def _paired(a: list, b: list, what: int) -> str:
+    """Mean paired difference ``a - b`` of reached (``what=0``) or collided (1), in points."""
+    if what == 0:
+        d = np.array([(x[0] == "reached") - (y[0] == "reached") for x, y in zip(a, b)], float)
+    else:
+        d = np.array([float(x[1]) - float(y[1]) for x, y in zip(a, b)])
+    rng = np.random.default_rng(0)
+    boot = d[rng.integers(0, len(d), (10_000, len(d)))].mean(axis=1)
+    lo, hi = np.percentile(boot, [2.5, 97.5])
+    return f"{100 * d.mean():+.1f} ({100 * lo:+.1f} to {100 * hi:+.1f})"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=200, help="number of worlds (default: %(default)s)")
@@ -69,17 +84,24 @@ def main() -> None:
     print("| planner | reached % (95% CI) | collision % (95% CI) | median time to goal (s) | other outcomes |")
     print("|---|---|---|---|---|")
     per_map: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
+    rows: dict[str, list] = {}
     with cf.ProcessPoolExecutor(2) as ex:
         for name, (planner, kw) in ROWS.items():
-            line, res = _row(name, seeds, planner, kw, ex)
+            line, rows[name] = _row(name, seeds, planner, kw, ex)
             print(line, flush=True)
-            if name == "AAHP, scan sensing":
-                for o, hit, _, m in res:
-                    per_map[m]["worlds"] += 1
-                    per_map[m]["reached"] += o == "reached"
-                    per_map[m]["collided"] += hit
+    for o, hit, _, m in rows[BASE]:
+        per_map[m]["worlds"] += 1
+        per_map[m]["reached"] += o == "reached"
+        per_map[m]["collided"] += hit
     print("\nAAHP with scan sensing, per map: " + "; ".join(
         f"{m}: {c['reached']}/{c['worlds']} reached, {c['collided']} collided" for m, c in sorted(per_map.items())))
+    print(f"\nPaired differences on the same worlds, {BASE} minus the row (percentage points, bootstrap 95% "
+          "interval over worlds, 10,000 resamples):\n")
+    print("| row | reached | collided |")
+    print("|---|---|---|")
+    for name in ROWS:
+        if name != BASE:
+            print(f"| {name} | {_paired(rows[BASE], rows[name], 0)} | {_paired(rows[BASE], rows[name], 1)} |")
     print(f"\n({time.time() - t0:.0f} s, 2 worker processes)")
 
 
