@@ -89,12 +89,16 @@ def main() -> None:
         for name, (planner, kw) in ROWS.items():
             line, rows[name] = _row(name, seeds, planner, kw, ex)
             print(line, flush=True)
-    for o, hit, _, m in rows[BASE]:
-        per_map[m]["worlds"] += 1
-        per_map[m]["reached"] += o == "reached"
-        per_map[m]["collided"] += hit
-    print("\nAAHP with scan sensing, per map: " + "; ".join(
-        f"{m}: {c['reached']}/{c['worlds']} reached, {c['collided']} collided" for m, c in sorted(per_map.items())))
+    maps = sorted({m for *_, m in rows[BASE]})
+    print("\nPer map, reached / collided of the worlds on that map:\n")
+    print("| row | " + " | ".join(f"{m} ({sum(x[3] == m for x in rows[BASE])})" for m in maps) + " |")
+    print("|---|" + "---|" * len(maps))
+    for name, res in rows.items():
+        for o, hit, _, m in res:
+            per_map[m]["reached"] += o == "reached"
+            per_map[m]["collided"] += hit
+        print(f"| {name} | " + " | ".join(f"{per_map[m]['reached']} / {per_map[m]['collided']}" for m in maps) + " |")
+        per_map.clear()
     print(f"\nPaired differences on the same worlds, {BASE} minus the row (percentage points, bootstrap 95% "
           "interval over worlds, 10,000 resamples):\n")
     print("| row | reached | collided |")

@@ -1,5 +1,6 @@
 """Changing worlds: the paper's motivating factory with workers and a pallet the map does not know,
-people crossing a corridor, and seeded random dynamic worlds (``random_scenarios("dynamic", ...)``).
+people crossing a corridor, seeded random dynamic worlds (``random_scenarios("dynamic", ...)``),
+and walkers on the real building maps (``random_scenarios("rosmap_walkers", ...)``).
 
 Every generator is deterministic per seed (string seeds through SHA-512, as
 :mod:`aahp.random_maps`), and :func:`scenario_to_toml` writes any shape-world scenario, movers and

@@ -16,6 +16,10 @@ Kinds (pictures in ``docs/img/random_<kind>.png``, drawn by ``aahp plot maps --k
   at least 40% of its free area's diagonal) on the ROS maps in ``shared/data/rosmaps`` (those with
   cells of at most the 0.5 m step), same robot.
 
+:mod:`aahp.dynamic_worlds` adds the changing worlds: ``dynamic`` (rooms with walkers and boxes
+the map does not know), ``corridor_crossing`` and ``rosmap_walkers`` (the ``rosmaps`` problems
+with walkers on A* routes of the map and a box on the robot's route).
+
 The three synthetic kinds use the paper's robot (r = 1 m, R = 2 m; every other field the
 :class:`~aahp.Scenario` default), start at ``(5, 5)`` heading 45 degrees and goal ``(95, 95)``.
 Every scenario returned has a path: a layout whose goal is unreachable on the A* grid (or whose

@@ -370,13 +370,8 @@ impl Planner {
     /// all-round candidates that are feasible in `world` (the movers left out), the one whose
     /// first contact with a moving disc comes latest ([`moving_contact_time`]: a contact only
     /// while standing at the candidate leaves the next decision time to act, one during the move
-    /// does not). Contact is first judged with the discs as predicted, without their growth
-    /// (where each walker will be if it keeps its velocity), then with it, and ties (no contact
-    /// at all) are broken by the largest gap while standing there afterwards
-    /// ([`standing_gap`]); `Stuck` when none is feasible. (Ranked by the grown discs alone, a
-    /// move that a walker's predicted course meets during the step could win over one only its
-    /// uncertainty reaches, later; measured on 40 walker worlds on the ROS maps: 32 reached and
-    /// 5 collisions with the grown discs alone, 36 and 3 with this order.) Standing still is what lets
+    /// does not), ties (no contact at all) broken by the largest gap while standing there
+    /// afterwards ([`standing_gap`]); `Stuck` when none is feasible. Standing still is what lets
     /// a walker walk into the robot (measured: staying put as a further option made it worse).
     ///
     /// # Errors
@@ -396,30 +391,17 @@ impl Planner {
         cands.evaluate(world, &self.sensor, pose, self.goal);
         let r = self.sensor.robot_radius;
         let p = [pose.x, pose.y];
-        // The discs as predicted, without their growth: where each walker will be if it keeps
-        // its velocity (the grown discs cover every course it might take instead).
-        let nominal: Vec<MovingDisc> = movers
-            .iter()
-            .map(|m| MovingDisc { growth: 0.0, ..*m })
-            .collect();
         let best = (0..cands.len())
             .filter(|&i| cands.feasible[i])
             .map(|i| {
                 let q = cands.points[i];
-                let t0 = moving_contact_time(p, q, r, &nominal, horizon[0], horizon[1]);
                 let t = moving_contact_time(p, q, r, movers, horizon[0], horizon[1]);
-                (
-                    i,
-                    (t0, t, standing_gap(q, r, movers, horizon[0], horizon[1])),
-                )
+                (i, (t, standing_gap(q, r, movers, horizon[0], horizon[1])))
             })
-            .fold(
-                None,
-                |acc: Option<(usize, (f64, f64, f64))>, (i, s)| match acc {
-                    Some((_, bs)) if bs >= s => acc,
-                    _ => Some((i, s)),
-                },
-            );
+            .fold(None, |acc: Option<(usize, (f64, f64))>, (i, s)| match acc {
+                Some((_, bs)) if bs >= s => acc,
+                _ => Some((i, s)),
+            });
         let step = match best {
             Some((i, _)) => Step {
                 status: StepStatus::Moved,
@@ -892,103 +874,6 @@ mod tests {
             let m = escape_margin(&cloud, pose, 0.2, 0.02);
             assert!((m - 0.99 * gap).abs() < 1e-9, "gap {gap}: {m}");
         }
-    }
-
-    /// First contact (s) of the robot moving `a -> b` in 0.5 s then standing 2 s with a disc
-    /// whose radius grows at `growth`, by sampling every 5 ms (independent of `predict`).
-    fn sampled_contact(a: [f64; 2], b: [f64; 2], r: f64, m: &MovingDisc, growth: f64) -> f64 {
-        (0..=500)
-            .map(|k| f64::from(k) * 0.005)
-            .find(|&t| {
-                let u = (t / 0.5).min(1.0);
-                let p = [a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1])];
-                let c = [
-                    m.center[0] + m.velocity[0] * t,
-                    m.center[1] + m.velocity[1] * t,
-                ];
-                (p[0] - c[0]).hypot(p[1] - c[1]) <= r + m.radius + growth * t
-            })
-            .unwrap_or(f64::INFINITY)
-    }
-
-    #[test]
-    fn the_evasive_move_first_avoids_where_the_walkers_are_predicted_to_be() {
-        use rand::{Rng, SeedableRng};
-        let mut rng = rand::rngs::StdRng::seed_from_u64(7);
-        let world = open();
-        let sensor = SensorConfig {
-            robot_radius: 0.2,
-            range: 3.5,
-            step: 0.5,
-            lidar_fov: std::f64::consts::TAU,
-            lidar_rays: 360,
-            ..SensorConfig::default()
-        };
-        let (a, r) = ([30.0, 30.0], 0.2);
-        let (mut cases, mut grown_only_differs) = (0, 0);
-        while cases < 200 {
-            let discs: Vec<MovingDisc> = (0..rng.random_range(1..4))
-                .map(|_| {
-                    let (d, phi) = (rng.random_range(0.6..2.0), rng.random_range(-3.2..3.2));
-                    let (s, psi) = (rng.random_range(0.0..1.2), rng.random_range(-3.2..3.2));
-                    MovingDisc {
-                        center: [a[0] + d * f64::cos(phi), a[1] + d * f64::sin(phi)],
-                        velocity: [s * f64::cos(psi), s * f64::sin(psi)],
-                        radius: rng.random_range(0.25..0.4),
-                        growth: 0.4,
-                    }
-                })
-                .collect();
-            // The robot starts clear of every disc (the "already inside" rule is tested apart).
-            if discs
-                .iter()
-                .any(|m| (m.center[0] - a[0]).hypot(m.center[1] - a[1]) < r + m.radius + 0.05)
-            {
-                continue;
-            }
-            cases += 1;
-            let mut p = Planner::new(
-                sensor.clone(),
-                Method::Ahp(AhpConfig::default()),
-                [55.0, 30.0],
-                None,
-            )
-            .unwrap();
-            let pose = Pose2::new(a[0], a[1], rng.random_range(-3.2..3.2));
-            let s = p.step_evade(&world, pose, &discs, [0.5, 2.0]).unwrap();
-            assert_eq!(s.status, StepStatus::Moved);
-            let contact = |b: [f64; 2], growth: f64| {
-                discs
-                    .iter()
-                    .map(|m| sampled_contact(a, b, r, m, growth))
-                    .fold(f64::INFINITY, f64::min)
-            };
-            let cands = p.all_round.as_ref().unwrap();
-            let points: Vec<[f64; 2]> = (0..cands.len())
-                .filter(|&i| cands.feasible[i])
-                .map(|i| cands.points[i])
-                .collect();
-            let chosen = contact([s.pose.x, s.pose.y], 0.0);
-            let best = points.iter().map(|&b| contact(b, 0.0)).fold(0.0, f64::max);
-            assert!(
-                chosen >= best - 0.011,
-                "case {cases}: chosen {chosen}, best {best}"
-            );
-            // Ranked by the grown discs alone, the move could be one the walkers' predicted
-            // courses meet sooner.
-            let by_grown = points
-                .iter()
-                .copied()
-                .max_by(|&b, &c| contact(b, 0.4).total_cmp(&contact(c, 0.4)))
-                .unwrap();
-            if contact(by_grown, 0.0) < best - 0.05 {
-                grown_only_differs += 1;
-            }
-        }
-        assert!(
-            grown_only_differs > 0,
-            "the rule made no difference in {cases} cases"
-        );
     }
 
     #[test]
