@@ -9,7 +9,7 @@ Markdown table with Wilson 95% intervals.
 
 Usage::
 
-    python benches/python/rosmap_walkers_study.py [--seeds N] [--first S]
+    python benches/python/rosmap_walkers_study.py [--seeds N] [--first S] [--image DIR]
 """
 
 from __future__ import annotations
@@ -73,11 +73,33 @@ def _paired(a: list, b: list, what: int) -> str:
     return f"{100 * d.mean():+.1f} ({100 * lo:+.1f} to {100 * hi:+.1f})"
 
 
+def image(directory: str, seed: int = 18) -> str:
+    """``dynamic_rosmap.png``: AAHP with scan sensing in ``rosmap_walkers(seed)`` (a depot world
+    with 6 walkers and a box, a development seed), drawn with ``plot_dynamic_run``."""
+    import os
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from aahp.plotting import plot_dynamic_run
+
+    sc = rosmap_walkers(seed)
+    res = aahp.simulate(sc, "aahp")
+    fig = plot_dynamic_run(sc, res, snapshots=6, zoom=3.0)
+    path = os.path.join(directory, "dynamic_rosmap.png")
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    return f"{path}: {sc.description}: {res.outcome}, {res.steps} steps, {res.time:.1f} s, min clearance {res.min_clearance:.3f} m"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=200, help="number of worlds (default: %(default)s)")
     ap.add_argument("--first", type=int, default=20000, help="first seed (default: %(default)s, held out)")
+    ap.add_argument("--image", metavar="DIR", help="only draw dynamic_rosmap.png into DIR")
     a = ap.parse_args()
+    if a.image:
+        print(image(a.image))
+        return
     seeds = range(a.first, a.first + a.seeds)
     t0 = time.time()
     print(f"{a.seeds} worlds, seeds {seeds.start}-{seeds.stop - 1}\n")
