@@ -282,6 +282,10 @@ def test_rosmap_walkers_look_as_documented() -> None:
             assert float(sc.world.clearance(c)) >= h * math.sqrt(2) + 2 * sc.robot_radius + 0.3
     assert boxes >= 3
     assert [m.waypoints for m in rosmap_walkers(5).movers] == [m.waypoints for m in rosmap_walkers(5).movers]
+    assert len(rosmap_walkers(5, n_walkers=0).movers) == 0 and len(rosmap_walkers(5, n_walkers=3).movers) == 3
+    for bad in (-1, 2.5, True, 21):
+        with pytest.raises(aahp.InvalidValueError, match="n_walkers"):
+            rosmap_walkers(5, n_walkers=bad)
     assert random_scenario("rosmap_walkers", 5).movers == rosmap_walkers(5).movers
 
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from aahp import _aahp
 from aahp.dynamic import Mover
-from aahp.random_maps import _reachable, register_kind, scenario_name
+from aahp.random_maps import _free_point, _reachable, _rosmap_problem, register_kind, scenario_name
 from aahp.scenario import Scenario, scenario
 from aahp.world import Circle, Obstacle, Polygon, Rect, World
 
@@ -200,8 +200,9 @@ def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None
     >>> 2 <= len(sc.movers) <= 6, len(sc.unknown), sc.sensing
     (True, 1, 'scan')
     """
-    from aahp.random_maps import _free_point, _rosmap_problem
-
+    bad = isinstance(n_walkers, bool) or not isinstance(n_walkers, int) or not 0 <= n_walkers <= 20
+    if n_walkers is not None and bad:
+        raise _aahp.InvalidValueError(f"n_walkers: must be an integer in [0, 20] or None, got {n_walkers!r}")
     base, path = _rosmap_problem(seed, data_dir)
     world, r = base.world, base.robot_radius
     ref = np.asarray(base.reference_path().path)
@@ -215,7 +216,7 @@ def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None
 
     for attempt in range(100):
         rng = _rng("rosmap_walkers", seed, attempt)
-        n = rng.randint(2, 6) if n_walkers is None else int(n_walkers)
+        n = rng.randint(2, 6) if n_walkers is None else n_walkers
         movers: list[Mover] = []
         for _ in range(400):
             if len(movers) == n:
@@ -242,9 +243,9 @@ def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None
                 box = Rect(cx - h, cy - h, cx + h, cy + h)
                 break
         try:
+            what = f"{len(movers)} walkers, {'a box' if box else 'no box'} not on the map"
             sc = dataclasses.replace(base, name=scenario_name("rosmap_walkers", seed), unknown=(box,) if box else (),
-                                     movers=tuple(movers), sensing=sensing,
-                                     description=f"{base.description}; {len(movers)} walkers, {'a box' if box else 'no box'} not on the map")
+                                     movers=tuple(movers), sensing=sensing, description=f"{base.description}; {what}")
         except _aahp.ScenarioError:
             continue
         if len(movers) == n and world_clear(sc, sc.goal):
