@@ -95,7 +95,9 @@ class Scenario:
         With ``sensing="scan"``, the scan's obstacles are taken this much larger (m): between two
         rays a corner can stand out of the chord linking their hits. Default: half the gap between
         consecutive rays at ``step + 2 r`` (:func:`scan_margin_for`; 0.1 m at the paper's scale,
-        6 mm for a 0.2 m robot with 0.5 m steps and a 360-ray lidar).
+        6 mm for a 0.2 m robot with 0.5 m steps and a 360-ray lidar). A decision never uses more
+        than the robot's own clearance in its scan beyond its radius (a robot already inside the
+        margin can still move away).
     predict : {"auto", "linear", "none"}, default "auto"
         How the planner sees moving obstacles: "auto" gives it each mover as a disc moving at its
         velocity, checked in space and time over the step (exact with ``sensing="world"``,
