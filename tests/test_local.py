@@ -32,6 +32,21 @@ def test_a_wall_seen_in_the_scan_is_avoided_and_a_dead_end_is_none() -> None:
     assert lp.decide((1.0, 5.0, 0.0), ranges, -math.pi / 2, math.pi / 180) is None
 
 
+def test_a_robot_the_scan_shows_inside_the_margin_of_a_wall_can_still_leave() -> None:
+    # A wall 4 mm beyond the robot's radius, on its left, and a 2 cm scan margin: every move
+    # starts inside the margin. The margin gives way to the clearance the robot has, so it drives
+    # on along the wall or away from it, never closer.
+    w = aahp.World(size=(20, 10), obstacles=[aahp.Rect(0, 5.204, 20, 6)])
+    angles = -math.pi + np.arange(360) * (2 * math.pi / 360)
+    ranges = w.cast_rays((5.0, 5.0), angles, 3.5)
+    lp = aahp.LocalPlanner(aahp.AHP(), robot_radius=0.2, step_length=0.5, goal=(15.0, 5.0), sensor_range=3.5,
+                           scan_margin=0.02)
+    nxt = lp.decide((5.0, 5.0, 0.0), ranges, -math.pi, 2 * math.pi / 360)
+    assert nxt is not None
+    assert nxt[0] > 5.0  # on towards the goal
+    assert w.segment_clearance((5.0, 5.0), nxt[:2]) >= 0.2 + 0.99 * 0.004 - 1e-9
+
+
 def test_the_simulator_and_the_local_planner_decide_alike() -> None:
     """Scan sensing in simulation is LocalPlanner on the simulated scan (no movers to track)."""
     w = aahp.World(size=(20, 12), obstacles=[aahp.Rect(6, 3, 8, 9), aahp.Circle(13, 4, 1.2)])
