@@ -249,12 +249,6 @@ ROSMAPS = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "rosm
 needs_rosmaps = pytest.mark.skipif(not ROSMAPS.is_dir(), reason="shared/data is absent")
 
 
-def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    ab = b - a
-    u = np.clip(np.dot(p - a, ab) / max(np.dot(ab, ab), 1e-300), 0.0, 1.0)
-    return float(np.hypot(*(a + u * ab - p)))
-
-
 @needs_rosmaps
 def test_rosmap_walkers_look_as_documented() -> None:
     boxes = 0
@@ -278,7 +272,7 @@ def test_rosmap_walkers_look_as_documented() -> None:
             c = np.array([(box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2])
             h = (box.x1 - box.x0) / 2
             assert 0.15 <= h <= 0.3 and box.y1 - box.y0 == pytest.approx(2 * h)
-            assert min(_segment_distance(c, a, b) for a, b in zip(ref[:-1], ref[1:])) < 1e-9  # on the route
+            assert _segment_point_distance(ref[:-1], ref[1:], np.tile(c, (len(ref) - 1, 1))).min() < 1e-9  # on the route
             assert float(sc.world.clearance(c)) >= h * math.sqrt(2) + 2 * sc.robot_radius + 0.3
     assert boxes >= 3
     assert [m.waypoints for m in rosmap_walkers(5).movers] == [m.waypoints for m in rosmap_walkers(5).movers]

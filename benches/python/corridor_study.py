@@ -42,18 +42,24 @@ def _run(args: tuple[str, int, dict]) -> tuple[str, bool, float]:
     return r.outcome, r.collisions > 0, r.time
 
 
-def _row(name: str, seeds: range, kind: str, kw: dict, ex: cf.Executor) -> str:
-    res = list(ex.map(_run, [(kind, s, kw) for s in seeds], chunksize=4))
+def outcome_cells(res: list) -> str:
+    """Table cells of episodes ``(outcome, collided, time, ...)``: reached % and collision % with
+    Wilson 95% intervals, median time to goal, the other outcomes."""
     n = len(res)
-    c = collections.Counter(o for o, _, _ in res)
+    c = collections.Counter(r[0] for r in res)
     reached = c["reached"]
-    coll = sum(h for _, h, _ in res)
-    t = np.median([tt for o, _, tt in res if o == "reached"]) if reached else float("nan")
+    coll = sum(r[1] for r in res)
+    t = np.median([r[2] for r in res if r[0] == "reached"]) if reached else float("nan")
     lo, hi = wilson(reached, n)
     clo, chi = wilson(coll, n)
     other = ", ".join(f"{k} {v}" for k, v in sorted(c.items()) if k not in ("reached", "collision"))
-    return (f"| {name} | {seeds.start}-{seeds.stop - 1} | {100 * reached / n:.1f} ({100 * lo:.1f}-{100 * hi:.1f}) | "
-            f"{100 * coll / n:.1f} ({100 * clo:.1f}-{100 * chi:.1f}) | {t:.1f} | {other or '-'} |")
+    return (f"{100 * reached / n:.1f} ({100 * lo:.1f}-{100 * hi:.1f}) | "
+            f"{100 * coll / n:.1f} ({100 * clo:.1f}-{100 * chi:.1f}) | {t:.1f} | {other or '-'}")
+
+
+def _row(name: str, seeds: range, kind: str, kw: dict, ex: cf.Executor) -> str:
+    res = list(ex.map(_run, [(kind, s, kw) for s in seeds], chunksize=4))
+    return f"| {name} | {seeds.start}-{seeds.stop - 1} | {outcome_cells(res)} |"
 
 
 def main() -> None:

@@ -23,8 +23,8 @@ import time
 import numpy as np
 
 import aahp
-from aahp.claims import wilson
 from aahp.dynamic_worlds import rosmap_walkers
+from corridor_study import outcome_cells  # benches/python: the same table cells
 
 ROWS = {
     "AAHP, scan sensing": ("aahp", {}),
@@ -45,17 +45,7 @@ def _run(args: tuple[int, str, dict]) -> tuple[str, bool, float, str]:
 
 def _row(name: str, seeds: range, planner: str, kw: dict, ex: cf.Executor) -> tuple[str, list]:
     res = list(ex.map(_run, [(s, planner, kw) for s in seeds], chunksize=4))
-    n = len(res)
-    c = collections.Counter(o for o, _, _, _ in res)
-    reached = c["reached"]
-    coll = sum(h for _, h, _, _ in res)
-    t = np.median([tt for o, _, tt, _ in res if o == "reached"]) if reached else float("nan")
-    lo, hi = wilson(reached, n)
-    clo, chi = wilson(coll, n)
-    other = ", ".join(f"{k} {v}" for k, v in sorted(c.items()) if k not in ("reached", "collision"))
-    line = (f"| {name} | {100 * reached / n:.1f} ({100 * lo:.1f}-{100 * hi:.1f}) | "
-            f"{100 * coll / n:.1f} ({100 * clo:.1f}-{100 * chi:.1f}) | {t:.1f} | {other or '-'} |")
-    return line, res
+    return f"| {name} | {outcome_cells(res)} |", res
 
 
 BASE = "AAHP, scan sensing"

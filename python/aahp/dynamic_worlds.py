@@ -35,6 +35,15 @@ def _rng(kind: str, seed: int, attempt: int = 0) -> random.Random:
     return random.Random(f"aahp/{kind}/{seed}/{attempt}")
 
 
+def _along(path: np.ndarray, u: float) -> np.ndarray:
+    """The point a fraction ``u`` (0-1) of the way along the polyline ``path`` (k, 2)."""
+    seg = np.hypot(*np.diff(path, axis=0).T)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    s = u * cum[-1]
+    k = min(max(int(np.searchsorted(cum, s, side="right")) - 1, 0), len(seg) - 1)
+    return path[k] + (s - cum[k]) / max(seg[k], 1e-12) * (path[k + 1] - path[k])
+
+
 def _clear_of(sc_start: tuple[float, float], sc_goal: tuple[float, float], p: tuple[float, float], margin: float) -> bool:
     return math.dist(p, sc_start) > margin and math.dist(p, sc_goal) > margin
 
@@ -102,15 +111,10 @@ def factory_workers(seed: int = 0, n_workers: int | None = None, sensing: str = 
     is not on the map, dropped on the A* path."""
     base = scenario("factory")
     ref = np.asarray(base.reference_path().path)
-    seg = np.hypot(*np.diff(ref, axis=0).T)
-    cum = np.concatenate([[0.0], np.cumsum(seg)])
     for attempt in range(100):
         rng = _rng("factory_workers", seed, attempt)
         n = rng.randint(6, 10) if n_workers is None else int(n_workers)
-        s = rng.uniform(0.3, 0.6) * cum[-1]
-        k = int(np.searchsorted(cum, s)) - 1
-        u = (s - cum[k]) / max(seg[k], 1e-12)
-        px, py = ref[k] + u * (ref[k + 1] - ref[k])
+        px, py = _along(ref, rng.uniform(0.3, 0.6))
         pallet = Rect(px - 1.0, py - 1.0, px + 1.0, py + 1.0)
         aisles = rng.sample(FACTORY_AISLES, min(n, len(FACTORY_AISLES)))
         while len(aisles) < n:
@@ -206,14 +210,6 @@ def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None
     base, path = _rosmap_problem(seed, data_dir)
     world, r = base.world, base.robot_radius
     ref = np.asarray(base.reference_path().path)
-    seg = np.hypot(*np.diff(ref, axis=0).T)
-    cum = np.concatenate([[0.0], np.cumsum(seg)])
-
-    def on_route(u: float) -> np.ndarray:
-        s = u * cum[-1]
-        k = min(int(np.searchsorted(cum, s, side="right")) - 1, len(seg) - 1)
-        return ref[k] + (s - cum[k]) / max(seg[k], 1e-12) * (ref[k + 1] - ref[k])
-
     for attempt in range(100):
         rng = _rng("rosmap_walkers", seed, attempt)
         n = rng.randint(2, 6) if n_walkers is None else n_walkers
@@ -238,7 +234,7 @@ def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None
         h = 0.5 * rng.uniform(0.3, 0.6)
         box = None
         for _ in range(40):
-            cx, cy = on_route(rng.uniform(0.3, 0.7))
+            cx, cy = _along(ref, rng.uniform(0.3, 0.7))
             if float(world.clearance((cx, cy))) >= h * math.sqrt(2) + 2 * r + 0.3:
                 box = Rect(cx - h, cy - h, cx + h, cy + h)
                 break

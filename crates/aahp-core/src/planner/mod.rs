@@ -615,9 +615,10 @@ impl Planner {
 /// in the scan beyond its radius. A move is feasible when the swept disc keeps `r + margin` from
 /// every hit, its start included; a robot that a new scan shows within the margin of a wall (the
 /// previous scan's hits were sparser there) would find every move infeasible, even one straight
-/// away from the wall, and end `stuck` beside a wall it is not touching (measured: 8 of 60
-/// walker-and-box episodes on the ROS maps at 0.2-0.3 m). The margin then shrinks to just under
-/// that clearance, so the moves that keep at least the clearance the robot has stay feasible.
+/// away from the wall, and end `stuck` beside a wall it is not touching (measured: 13 of the 40
+/// development worlds of `rosmap_walkers`, `docs/dynamic.md`). The margin then shrinks to just
+/// under that clearance, so the moves that keep at least the clearance the robot has stay
+/// feasible.
 fn escape_margin(cloud: &ScanCloud, pose: Pose2, radius: f64, margin: f64) -> f64 {
     let c = cloud.clearance_upto([pose.x, pose.y], radius + margin);
     if c > radius + margin {
@@ -859,19 +860,19 @@ mod tests {
 
     #[test]
     fn the_scan_margin_is_kept_while_the_robot_clears_it() {
-        for (gap, want) in [(0.5, 0.02), (0.021, 0.02)] {
+        // The margin of a 2 cm scan margin at `gap` beyond the radius of a 0.2 m robot.
+        let margin_at = |gap: f64| {
             let (_, _, pose, ranges) = beside_a_wall(gap);
             let inc = std::f64::consts::TAU / 360.0;
             let cloud =
                 ScanCloud::from_scan(pose, -std::f64::consts::PI, inc, &ranges, 3.5, 0.4).unwrap();
-            assert_eq!(escape_margin(&cloud, pose, 0.2, 0.02), want, "gap {gap}");
+            escape_margin(&cloud, pose, 0.2, 0.02)
+        };
+        for gap in [0.5, 0.021] {
+            assert_eq!(margin_at(gap), 0.02, "gap {gap}");
         }
         for gap in [0.015, 0.004, 0.0005] {
-            let (_, _, pose, ranges) = beside_a_wall(gap);
-            let inc = std::f64::consts::TAU / 360.0;
-            let cloud =
-                ScanCloud::from_scan(pose, -std::f64::consts::PI, inc, &ranges, 3.5, 0.4).unwrap();
-            let m = escape_margin(&cloud, pose, 0.2, 0.02);
+            let m = margin_at(gap);
             assert!((m - 0.99 * gap).abs() < 1e-9, "gap {gap}: {m}");
         }
     }

@@ -382,24 +382,14 @@ mod tests {
         let w = open();
         // A walker 1 m to the side of the move's midpoint, walking at 2 m/s across it: both
         // reach (11, 10) at t = 0.5 s.
-        let m = [MovingDisc {
-            center: [11.0, 9.0],
-            velocity: [0.0, 2.0],
-            radius: 0.3,
-            growth: 0.0,
-        }];
+        let m = [MovingDisc::new([11.0, 9.0], [0.0, 2.0], 0.3)];
         let env = WithMovers::new(&w, &m, 1.0, 0.0).unwrap();
         let near = env.near([10.0, 10.0], 5.0);
         assert!(!near.segment_clear([10.0, 10.0], [12.0, 10.0], 0.25));
         // Moving away from it is fine.
         assert!(near.segment_clear([10.0, 10.0], [8.0, 10.0], 0.25));
         // Caught inside a track's reach: only moves that open the gap are allowed.
-        let m = [MovingDisc {
-            center: [10.5, 10.0],
-            velocity: [0.0, 0.0],
-            radius: 0.3,
-            growth: 0.0,
-        }];
+        let m = [MovingDisc::new([10.5, 10.0], [0.0, 0.0], 0.3)];
         let env2 = WithMovers::new(&w, &m, 1.0, 0.0).unwrap();
         let near2 = env2.near([10.0, 10.0], 5.0);
         assert!(near2.segment_clear([10.0, 10.0], [8.0, 10.0], 0.25));
@@ -413,12 +403,7 @@ mod tests {
         let w = open();
         // A walker 2 m below the candidate (12, 10), walking up at 1 m/s: the move itself ends
         // before it arrives, but standing there it would be hit within 2 s.
-        let m = [MovingDisc {
-            center: [12.0, 7.5],
-            velocity: [0.0, 1.0],
-            radius: 0.3,
-            growth: 0.0,
-        }];
+        let m = [MovingDisc::new([12.0, 7.5], [0.0, 1.0], 0.3)];
         let quick = WithMovers::new(&w, &m, 0.5, 0.0).unwrap();
         assert!(quick
             .near([10.0, 10.0], 5.0)
@@ -436,22 +421,12 @@ mod tests {
     fn contact_time_is_the_first_meeting_during_the_move_or_the_dwell() {
         // A walker 2 m below (12, 10) walking up at 1 m/s; robot r = 0.25, walker 0.25: they
         // touch when the walker is 0.5 m below, at t = 1.5 s (the robot stands there from 0.5 s).
-        let m = [MovingDisc {
-            center: [12.0, 8.0],
-            velocity: [0.0, 1.0],
-            radius: 0.25,
-            growth: 0.0,
-        }];
+        let m = [MovingDisc::new([12.0, 8.0], [0.0, 1.0], 0.25)];
         let t = moving_contact_time([11.5, 10.0], [12.0, 10.0], 0.25, &m, 0.5, 2.0);
         assert!((t - 1.5).abs() < 1e-12, "{t}");
         // Met during the move: a disc standing at (11.9, 10.4) is reached when the robot, moving
         // 1 m in 1 s along y = 10, comes within 0.5 m of its centre: at x = 11.6, t = 0.6 s.
-        let still = [MovingDisc {
-            center: [11.9, 10.4],
-            velocity: [0.0, 0.0],
-            radius: 0.25,
-            growth: 0.0,
-        }];
+        let still = [MovingDisc::new([11.9, 10.4], [0.0, 0.0], 0.25)];
         let t = moving_contact_time([11.0, 10.0], [12.0, 10.0], 0.25, &still, 1.0, 2.0);
         // The gap at time t (the robot at x = 11 + t) is zero at t and positive just before.
         assert!((t - 0.6).abs() < 1e-12, "{t}");
@@ -472,12 +447,7 @@ mod tests {
             moving_contact_time([11.0, 10.0], [12.0, 10.0], 0.25, &[], 1.0, 2.0),
             f64::INFINITY
         );
-        let away = [MovingDisc {
-            center: [12.0, 8.0],
-            velocity: [0.0, -1.0],
-            radius: 0.25,
-            growth: 0.0,
-        }];
+        let away = [MovingDisc::new([12.0, 8.0], [0.0, -1.0], 0.25)];
         assert_eq!(
             moving_contact_time([11.5, 10.0], [12.0, 10.0], 0.25, &away, 0.5, 2.0),
             f64::INFINITY
@@ -519,30 +489,28 @@ mod tests {
     /// `first_within` against a fine sampling of its definition, over random segments.
     #[test]
     fn first_within_matches_sampling() {
-        let mut seed = 12345u64;
-        let mut rnd = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(12345);
+        let mut rnd = move || rng.random::<f64>();
         for _ in 0..2000 {
             let c = [rnd() * 4.0 - 2.0, rnd() * 4.0 - 2.0];
             let p0 = [rnd() * 4.0 - 2.0, rnd() * 4.0 - 2.0];
             let p1 = [rnd() * 4.0 - 2.0, rnd() * 4.0 - 2.0];
             let reach = [rnd(), rnd() * 2.0];
-            let inside = |u: f64| {
+            // Distance beyond the reach at `u` (<= 0: within reach).
+            let gap = |u: f64| {
                 let p = [p0[0] + u * (p1[0] - p0[0]), p0[1] + u * (p1[1] - p0[1])];
-                (p[0] - c[0]).hypot(p[1] - c[1]) <= reach[0] + u * reach[1]
+                (p[0] - c[0]).hypot(p[1] - c[1]) - (reach[0] + u * reach[1])
             };
+            let inside = |u: f64| gap(u) <= 0.0;
             let sampled = (0..=20000)
                 .map(|k| f64::from(k) / 20000.0)
                 .find(|&u| inside(u));
             match (first_within(c, reach, p0, p1), sampled) {
                 (None, None) => {}
                 (Some(u), Some(v)) => assert!((u - v).abs() < 1e-3, "{u} {v}"),
-                // A graze between samples.
-                (Some(u), None) => assert!(inside(u) || inside((u + 1e-9).min(1.0)) || u > 0.0),
+                // A graze between samples: the root itself is within reach (to rounding).
+                (Some(u), None) => assert!(gap(u) <= 1e-9, "{u}: {}", gap(u)),
                 (None, Some(v)) => panic!("missed a contact at {v}: {c:?} {reach:?} {p0:?} {p1:?}"),
             }
         }
@@ -551,12 +519,7 @@ mod tests {
     #[test]
     fn rays_see_the_disc_where_it_will_be() {
         let w = open();
-        let m = [MovingDisc {
-            center: [15.0, 12.0],
-            velocity: [0.0, -2.0],
-            radius: 1.0,
-            growth: 0.0,
-        }];
+        let m = [MovingDisc::new([15.0, 12.0], [0.0, -2.0], 1.0)];
         let env = WithMovers::new(&w, &m, 1.0, 0.0).unwrap();
         assert!((env.cast_ray([10.0, 10.0], 0.0, 20.0) - 4.0).abs() < 1e-12);
         let still = WithMovers::new(&w, &m, 0.0, 0.0).unwrap();
@@ -566,12 +529,7 @@ mod tests {
     #[test]
     fn bad_discs_are_refused() {
         let w = open();
-        let m = [MovingDisc {
-            center: [f64::NAN, 0.0],
-            velocity: [0.0, 0.0],
-            radius: 1.0,
-            growth: 0.0,
-        }];
+        let m = [MovingDisc::new([f64::NAN, 0.0], [0.0, 0.0], 1.0)];
         assert!(WithMovers::new(&w, &m, 1.0, 0.0).is_err());
         assert!(WithMovers::new(&w, &[], f64::INFINITY, 0.0).is_err());
     }
