@@ -245,11 +245,6 @@ def test_baselines_run_on_the_dynamic_scenarios(planner: str, make) -> None:
 
 # ---- walkers on the ROS maps ------------------------------------------------------------------------------
 
-ROSMAPS = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "rosmaps"
-needs_rosmaps = pytest.mark.skipif(not ROSMAPS.is_dir(), reason="shared/data is absent")
-
-
-@needs_rosmaps
 def test_rosmap_walkers_look_as_documented() -> None:
     boxes = 0
     for seed in range(12):
@@ -283,7 +278,6 @@ def test_rosmap_walkers_look_as_documented() -> None:
     assert random_scenario("rosmap_walkers", 5).movers == rosmap_walkers(5).movers
 
 
-@needs_rosmaps
 def test_aahp_with_scan_sensing_gets_through_walkers_on_the_ros_maps() -> None:
     # Seeds 0-19 (development seeds of docs/dynamic.md "Walkers on the ROS maps"): 15 reach the
     # goal, 3 collide (all in the 5 m TurtleBot3 sandbox), 2 hit the step limit. None may end

@@ -1,8 +1,8 @@
 """``aahp.grid.astar``: optimal on every MovingAI benchmark scenario, valid paths, ``None`` when
 unreachable, and the binding contract (input rules, exceptions, no panics, GIL-free threads).
 
-The MovingAI maps and scenarios in ``tests/data/movingai`` are parsed here independently of the
-package (see ``tests/data/movingai/SOURCES.md`` for their origin).
+The MovingAI maps and scenarios shipped in ``aahp/data/movingai`` are parsed here independently of
+the package's readers (see ``SOURCES.md`` there for their origin).
 """
 
 from __future__ import annotations
@@ -21,8 +21,9 @@ from hypothesis import strategies as st
 
 import aahp
 from aahp import grid
+from aahp.random_maps import SHIPPED_DATA
 
-MOVINGAI = Path(__file__).parent / "data" / "movingai"
+MOVINGAI = SHIPPED_DATA / "movingai"
 MAPS = sorted(p.name for p in MOVINGAI.glob("*.map"))
 SQRT2 = math.sqrt(2.0)
 SETTINGS = settings(derandomize=True, max_examples=200, deadline=None, database=None)

@@ -1,6 +1,6 @@
 """Map file readers: ROS map_server YAML + PGM/PNG, MovingAI .map, occupancy images.
 
-The real ROS maps (tests/data/rosmaps, from Nav2; see SOURCES.md there) are checked against cell
+The real ROS maps (shipped in aahp/data/rosmaps, from Nav2 and AWS; see SOURCES.md there) are checked against cell
 counts computed here independently from the raw PGM bytes and the YAML thresholds with the
 map_server formula p = (255 - v) / 255. Broken files are written into tmp_path; every one must
 raise aahp.MapFormatError naming the file, never a panic.
@@ -23,11 +23,12 @@ from PIL import Image
 import aahp
 from aahp import maps
 
-DATA = Path(__file__).parent / "data"
-ROSMAPS = sorted((DATA / "rosmaps").glob("*.yaml"))
-# The shared data set beside the repository (Nav2 maps and the AWS warehouse PNG).
-SHARED_ROSMAPS = Path(__file__).parents[1] / ".." / "shared" / "data" / "rosmaps"
-SHARED_YAMLS = sorted(SHARED_ROSMAPS.glob("*.yaml")) if SHARED_ROSMAPS.is_dir() else []
+from aahp.random_maps import SHIPPED_DATA
+
+# The maps shipped inside the package (Nav2 maps and the AWS warehouse PNG; SOURCES.md there).
+DATA = SHIPPED_DATA
+SHIPPED_ROSMAPS = DATA / "rosmaps"
+ROSMAPS = sorted(SHIPPED_ROSMAPS.glob("*.yaml"))
 
 GOOD_YAML = {
     "image": "m.pgm",
@@ -66,8 +67,7 @@ def raw_p5(path: Path) -> np.ndarray:
 def expected_counts(yaml_path: Path) -> tuple[int, int, int, np.ndarray]:
     meta = yaml.safe_load(yaml_path.read_text())
     assert meta.get("mode", "trinary") == "trinary" and meta["negate"] == 0
-    v = raw_p5(yaml_path.parent / meta["image"]).astype(float)
-    p = (255.0 - v) / 255.0
+    p = 1.0 - raw_shade(yaml_path.parent / meta["image"])  # (255 - v) / 255; a PNG's channel mean
     occupied = p > meta["occupied_thresh"]
     free = p < meta["free_thresh"]
     unknown = ~occupied & ~free
@@ -733,9 +733,8 @@ def raw_shade(image: Path) -> np.ndarray:
     return raw_p5(image).astype(float) / 255.0
 
 
-@pytest.mark.skipif(not SHARED_YAMLS, reason="shared/data/rosmaps is not beside the repository")
-@pytest.mark.parametrize("yaml_path", SHARED_YAMLS, ids=lambda p: p.stem)
-def test_every_shared_ros_map_loads_as_its_yaml_says(yaml_path: Path) -> None:
+@pytest.mark.parametrize("yaml_path", ROSMAPS, ids=lambda p: p.stem)
+def test_every_shipped_ros_map_loads_as_its_yaml_says(yaml_path: Path) -> None:
     meta = yaml.safe_load(yaml_path.read_text())
     shade = raw_shade(yaml_path.parent / meta["image"])
     h, w = shade.shape
@@ -764,12 +763,11 @@ def test_every_shared_ros_map_loads_as_its_yaml_says(yaml_path: Path) -> None:
     np.testing.assert_array_equal(world.clearance(centres) > 0.0, free[ys, xs])
 
 
-@pytest.mark.skipif(not SHARED_YAMLS, reason="shared/data/rosmaps is not beside the repository")
 @pytest.mark.parametrize("yaw", [3.14, -1.0])
 def test_a_real_map_at_any_yaw(tmp_path: Path, yaw: float) -> None:
-    src = SHARED_ROSMAPS / "tb3_sandbox.yaml"
+    src = SHIPPED_ROSMAPS / "tb3_sandbox.yaml"
     meta = yaml.safe_load(src.read_text())
-    meta["image"] = str((SHARED_ROSMAPS / meta["image"]).resolve())
+    meta["image"] = str((SHIPPED_ROSMAPS / meta["image"]).resolve())
     meta["origin"] = [meta["origin"][0], meta["origin"][1], yaw]
     y = tmp_path / "turned.yaml"
     y.write_text(yaml.safe_dump(meta))
@@ -802,7 +800,6 @@ def test_a_real_map_at_any_yaw(tmp_path: Path, yaw: float) -> None:
 # ---- the walk-through in docs/maps.md runs as written ------------------------------------------
 
 
-@pytest.mark.skipif(not SHARED_YAMLS, reason="shared/data/rosmaps is not beside the repository")
 def test_docs_walkthrough_from_yaml_to_a_plotted_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -810,9 +807,8 @@ def test_docs_walkthrough_from_yaml_to_a_plotted_run(
     doc = (Path(__file__).parents[1] / "docs" / "maps.md").read_text()
     section = doc.split("## A ROS map, from YAML to a plotted AAHP run", 1)[1]
     code = section.split("```python\n", 1)[1].split("```", 1)[0]
-    # Run it from a stand-in repository root whose ../shared is the real shared directory.
+    # Run it from an empty directory: the maps come with the package.
     (tmp_path / "repo").mkdir()
-    (tmp_path / "shared").symlink_to(SHARED_ROSMAPS.parents[1].resolve())
     monkeypatch.chdir(tmp_path / "repo")
     namespace: dict[str, object] = {}
     exec(compile(code, "docs/maps.md", "exec"), namespace)

@@ -1,5 +1,5 @@
 """``aahp.random_scenarios``: deterministic per seed, every map reachable, the kinds as documented,
-the fixed real worlds of ``shared/data``, and clear errors."""
+the fixed real worlds shipped in ``aahp/data``, and clear errors."""
 
 from __future__ import annotations
 
@@ -17,9 +17,8 @@ import aahp
 from aahp import random_maps
 from aahp.random_maps import KINDS, parse_name, random_scenario, random_scenarios, register_kind
 
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
+DATA = random_maps.SHIPPED_DATA  # the maps shipped inside the installed package
 SYNTHETIC = ("boxes", "clutter", "corridors")
-needs_data = pytest.mark.skipif(not (DATA / "movingai").is_dir() or not (DATA / "rosmaps").is_dir(), reason="shared/data is absent")
 
 
 def layout(sc: aahp.Scenario) -> tuple:
@@ -110,7 +109,6 @@ def test_a_registered_kind_is_a_kind_everywhere():
         register_kind("Bad Name", ring)
 
 
-@needs_data
 def test_movingai_problems_at_robot_scale():
     scen = {}
     for sc in random_scenarios("movingai", 6, seed=0):
@@ -129,7 +127,6 @@ def test_movingai_problems_at_robot_scale():
     assert [s.name for s in random_scenarios("movingai", 2, seed=3)] == ["movingai-0003", "movingai-0004"]
 
 
-@needs_data
 def test_rosmaps_pairs_are_clear_reachable_and_deterministic():
     a = random_scenarios("rosmaps", 6, seed=0)
     b = random_scenarios("rosmaps", 6, seed=0)

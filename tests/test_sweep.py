@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 import aahp
-from aahp.random_maps import random_scenarios
+from aahp.random_maps import SHIPPED_DATA, random_scenarios
 from aahp.sweep import COLUMNS, SweepError, local_executor, read_sweep, scenario_key, sweep
 
 pd = pytest.importorskip("pandas")
@@ -29,7 +29,7 @@ pytest.importorskip("pyarrow")
 pytest.importorskip("tqdm")
 
 ROOT = Path(__file__).resolve().parents[1]
-DATA = ROOT / ".." / "shared" / "data"
+DATA = SHIPPED_DATA
 PLANNERS = ["aahp", "ahp", "apf"]
 #: Wall-clock columns differ between any two runs; everything else must match exactly.
 CLOCK = ("time_per_step", "planning_time")
@@ -467,9 +467,7 @@ def test_worlds_pickle_and_round_trip_exactly():
         aahp.World(size=(20, 20), obstacles=[aahp.Rect(2, 2, 5, 7), aahp.Circle(12, 12, 3.3), aahp.Polygon([(14, 2), (19, 3), (16, 8)])], origin=(0.5, -0.25)),
         aahp.World.from_grid(occ, resolution=0.5, origin=(-1.0, 2.0)),
     ]
-    ros = DATA / "rosmaps" / "tb3_sandbox.yaml"
-    if ros.is_file():
-        worlds.append(aahp.World.from_ros_map(ros))
+    worlds.append(aahp.World.from_ros_map(DATA / "rosmaps" / "tb3_sandbox.yaml"))
     for w in worlds:
         back = pickle.loads(pickle.dumps(w))
         assert type(back) is aahp.World

@@ -5,8 +5,8 @@ Run from the repository root, after ``pip install -e .``::
     python benches/python/gridscan.py             # about half a minute
     python benches/python/gridscan.py --quick
 
-For each map (``tests/data/rosmaps/depot.yaml``, ``tb3_sandbox.yaml``, and the AWS warehouse PNG of
-``../shared/data/rosmaps`` when that directory is present), 200 free poses are drawn with a fixed
+For each map (``depot.yaml``, ``tb3_sandbox.yaml`` and the AWS warehouse PNG, shipped in
+``aahp/data/rosmaps``), 200 free poses are drawn with a fixed
 seed (uniform in the map, kept when their clearance is at least 0.2 m). One run casts 360 rays
 (``linspace(-pi, pi, 360, endpoint=False)``) at 10 m from every pose, one ``cast_rays`` call per
 pose; the figure is the median over the runs of ``360 * poses / wall time``. ``scan`` is the same
@@ -20,18 +20,13 @@ import argparse
 import math
 import statistics
 import time
-from pathlib import Path
 
 import numpy as np
 
 import aahp
+from aahp.random_maps import SHIPPED_DATA
 
-ROOT = Path(__file__).resolve().parents[2]
-MAPS = {
-    "depot": ROOT / "tests" / "data" / "rosmaps" / "depot.yaml",
-    "tb3_sandbox": ROOT / "tests" / "data" / "rosmaps" / "tb3_sandbox.yaml",
-    "warehouse": ROOT / ".." / "shared" / "data" / "rosmaps" / "warehouse.yaml",
-}
+MAPS = {name: SHIPPED_DATA / "rosmaps" / f"{name}.yaml" for name in ("depot", "tb3_sandbox", "warehouse")}
 RAYS = 360
 RANGE = 10.0
 POSES = 200

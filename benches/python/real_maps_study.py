@@ -1,4 +1,4 @@
-"""Real maps at a real robot's scale: the ROS maps and MovingAI maps of ``../shared/data`` with a
+"""Real maps at a real robot's scale: the ROS maps and MovingAI maps shipped in ``aahp/data`` with a
 0.2-0.3 m robot, a 3.5 m lidar and 0.5 m steps (``aahp.Scenario.for_robot``), in world and scan
 sensing. Prints a Markdown table (success, length over the A* grid path, reasons per planner).
 

@@ -137,7 +137,7 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--dask-scheduler", metavar="ADDRESS", help="run on a Dask cluster, e.g. tcp://10.0.0.1:8786 (needs aahp[dask])")
     sw.add_argument("--out", "-o", required=True, metavar="DIR", help="output directory of Parquet parts, e.g. runs.parquet")
     sw.add_argument("--batch-size", type=int, default=None, help="episodes per batch (default: automatic, at most 64)")
-    sw.add_argument("--data-dir", default=None, help="directory with movingai/ and rosmaps/ (default: $AAHP_DATA or ../shared/data)")
+    sw.add_argument("--data-dir", default=None, help="directory with movingai/ and rosmaps/ (default: $AAHP_DATA, else the maps shipped in the package)")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     rp = sub.add_parser("report", help="the claims as rates over a sweep's maps, and the medians per planner")

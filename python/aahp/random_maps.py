@@ -11,10 +11,11 @@ Kinds (pictures in ``docs/img/random_<kind>.png``, drawn by ``aahp plot maps --k
 - ``clutter``: 25-45 discs (r 1-3.5 m) and triangles (2-5 m) on the same map;
 - ``corridors``: 2-4 walls across the map, each with one 6-12 m gap;
 - ``movingai``: start/goal pairs of the MovingAI benchmark problems (``.scen``) on the maps in
-  ``shared/data/movingai`` at 0.5 m per cell, for a robot of radius 0.2-0.3 m;
+  ``aahp/data/movingai`` (shipped with the package) at 0.5 m per cell, for a robot of radius
+  0.2-0.3 m;
 - ``rosmaps``: random start/goal pairs (uniform over the free cells, 5-40 m apart; on a small map
-  at least 40% of its free area's diagonal) on the ROS maps in ``shared/data/rosmaps`` (those with
-  cells of at most the 0.5 m step), same robot.
+  at least 40% of its free area's diagonal) on the ROS maps in ``aahp/data/rosmaps`` (shipped with
+  the package; those with cells of at most the 0.5 m step), same robot.
 
 :mod:`aahp.dynamic_worlds` adds the changing worlds: ``dynamic`` (rooms with walkers and boxes
 the map does not know), ``corridor_crossing`` and ``rosmap_walkers`` (the ``rosmaps`` problems
@@ -24,8 +25,10 @@ The three synthetic kinds use the paper's robot (r = 1 m, R = 2 m; every other f
 :class:`~aahp.Scenario` default), start at ``(5, 5)`` heading 45 degrees and goal ``(95, 95)``.
 Every scenario returned has a path: a layout whose goal is unreachable on the A* grid (or whose
 start or goal is in collision) is redrawn from the next attempt of the same seed, so ``boxes-0042``
-is always the same reachable map. The fixed-world kinds need the data directory: ``data_dir=`` or
-the ``AAHP_DATA`` environment variable, by default ``shared/data`` beside the repository.
+is always the same reachable map. The fixed-world kinds read their maps from the copies shipped
+inside the package (:data:`SHIPPED_DATA`, sources and licences in its ``SOURCES.md`` files);
+``data_dir=`` or the ``AAHP_DATA`` environment variable point them at another directory holding
+``movingai/`` and ``rosmaps/``.
 
 >>> [sc.name for sc in random_scenarios("boxes", 3, seed=40)]
 ['boxes-0040', 'boxes-0041', 'boxes-0042']
@@ -53,6 +56,7 @@ from aahp.world import Circle, Obstacle, Polygon, Rect, World
 
 __all__ = [
     "KINDS",
+    "SHIPPED_DATA",
     "data_dir",
     "parse_name",
     "random_scenario",
@@ -177,19 +181,28 @@ MOVINGAI_CELL = 0.5
 PAIR_DISTANCE = (5.0, 40.0)
 
 
+#: The maps shipped inside the package (``movingai/`` and ``rosmaps/``, each with a ``SOURCES.md``
+#: giving every file's source, licence and sha256): the default data directory.
+SHIPPED_DATA = Path(__file__).resolve().parent / "data"
+
+
 def data_dir(path: str | os.PathLike[str] | None = None) -> Path:
-    """The external data directory: ``path``, else ``$AAHP_DATA``, else ``shared/data`` beside
-    the repository (``<repo>/../shared/data``).
+    """The data directory of the fixed-world kinds: ``path``, else ``$AAHP_DATA``, else the
+    copies shipped inside the package (:data:`SHIPPED_DATA`).
 
     >>> data_dir("/tmp").name
     'tmp'
+    >>> data_dir() == SHIPPED_DATA or "AAHP_DATA" in __import__("os").environ
+    True
+    >>> sorted(p.name for p in (SHIPPED_DATA / "rosmaps").glob("*.yaml"))
+    ['TenByTen.yaml', 'depot.yaml', 'tb3_sandbox.yaml', 'warehouse.yaml']
     """
     if path is not None:
         return Path(path)
     env = os.environ.get("AAHP_DATA")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[2] / ".." / "shared" / "data"
+    return SHIPPED_DATA
 
 
 _data_root = data_dir  # for the generators, whose option of that name hides the function
@@ -205,8 +218,8 @@ def _files(kind: str, sub: str, pattern: str, root: str | os.PathLike[str] | Non
     files = sorted(d.glob(pattern)) if d.is_dir() else []
     if not files:
         raise _aahp.ScenarioError(
-            f"{kind}: no {pattern} files in {d}; pass data_dir= or set AAHP_DATA to the directory "
-            "holding movingai/ and rosmaps/"
+            f"{kind}: no {pattern} files in {d}; pass data_dir= or set AAHP_DATA to a directory "
+            "holding movingai/ and rosmaps/ (unset, the maps shipped in the package are used)"
         )
     return files
 
