@@ -135,6 +135,33 @@ def astar(
 def check_grid_shape(rows: int, cols: int) -> None:
     """Raise GridError for an empty shape, TooLargeError above GRID_MAX_CELLS cells."""
 
+# ---- motion -----------------------------------------------------------------------------------
+
+def unicycle_drive(
+    pose: tuple[float, float, float],
+    velocity: tuple[float, float],
+    target: tuple[float, float],
+    stop_in: float,
+    limits: tuple[float, float, float, float, float],
+    track: tuple[float, float],
+) -> tuple[tuple[float, float, float], tuple[float, float]]:
+    """One control period driving to ``target``: ``((x, y, theta), (v, w))``. ``limits``:
+    (max_speed, max_yaw_rate, max_accel, max_yaw_accel, period); ``track``: (rotate_threshold,
+    rotate_gain). Raises InvalidValueError for non-finite input or invalid limits."""
+
+def unicycle_turn(
+    pose: tuple[float, float, float],
+    velocity: tuple[float, float],
+    heading: float,
+    limits: tuple[float, float, float, float, float],
+    track: tuple[float, float],
+) -> tuple[tuple[float, float, float], tuple[float, float]]:
+    """One control period turning in place towards ``heading``: ``((x, y, theta), (v, w))``."""
+
+def motion_defaults() -> dict[str, float]:
+    """The core's unicycle limits (max_speed, max_yaw_rate, max_accel, max_yaw_accel,
+    control_rate) and tracking parameters (rotate_threshold, rotate_gain)."""
+
 # ---- planner ----------------------------------------------------------------------------------
 
 _SensorArgs = tuple[float, float, float, float, float, int, int, int, str, str]

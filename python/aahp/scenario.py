@@ -32,11 +32,14 @@ SCENARIO_NAMES = ("four_obstacles", "nine_obstacles", "factory", "factory_worker
 #: The core's defaults (one source of truth: ``aahp-core``), read through the binding.
 DEFAULTS: dict[str, dict[str, Any]] = _aahp.defaults()
 _S, _A, _E = DEFAULTS["sensor"], DEFAULTS["astar"], DEFAULTS["episode"]
+#: The core's unicycle limits and tracking law (``aahp_core::motion``).
+MOTION: dict[str, float] = _aahp.motion_defaults()
 
 SENSING = ("world", "scan")
 RECOVERY = ("auto", "none", "rotate")
 REPLAN = ("never", "blocked")
 PREDICT = ("auto", "linear", "none")
+KINEMATICS = ("jump", "unicycle")
 #: Most lidar scans the tracker takes per step (``scan_rate`` times the step's duration, capped).
 MAX_SCANS_PER_STEP = 64
 SAFETY_RATIOS = ("area", "range")
@@ -133,7 +136,23 @@ class Scenario:
     movers : sequence of Mover
         Moving obstacles (workers, other robots); see :class:`aahp.Mover`.
     robot_speed : float, default 1.0
-        m/s: a move of length s takes s / robot_speed seconds (movers move meanwhile).
+        m/s: a move of length s takes s / robot_speed seconds (movers move meanwhile); with
+        ``kinematics="unicycle"``, the largest forward speed.
+    kinematics : {"jump", "unicycle"}, default "jump"
+        How the robot moves. "jump" is the paper's model: the robot is placed on the chosen
+        point, a turn is instant and a turn in place costs one step's time. "unicycle" drives it
+        with velocity commands ``(v, w)`` at ``control_rate``, within ``robot_speed``,
+        ``max_yaw_rate``, ``max_accel`` and ``max_yaw_accel`` (the core's tracking law turns
+        the planner's chosen point into the command; see ``docs/planners.md``).
+    max_yaw_rate : float, default 2.0
+        rad/s (unicycle).
+    max_accel : float, default 1.0
+        m/s^2, forward and braking (unicycle).
+    max_yaw_accel : float, default 3.0
+        rad/s^2 (unicycle).
+    control_rate : float, default 20.0
+        Hz: commands per second (unicycle). The planner decides at ``scan_rate`` (the lidar's
+        rate) and the controller tracks its last choice in between.
     replan : {"never", "blocked"}, default "never"
         Re-run A* on the map plus the obstacles sensed so far when the reference path is blocked
         by something seen (A*-based planners only).
@@ -199,6 +218,11 @@ class Scenario:
     unknown: tuple[Any, ...] = ()
     movers: tuple[Any, ...] = ()
     robot_speed: float = _E["robot_speed"]
+    kinematics: str = "jump"
+    max_yaw_rate: float = MOTION["max_yaw_rate"]
+    max_accel: float = MOTION["max_accel"]
+    max_yaw_accel: float = MOTION["max_yaw_accel"]
+    control_rate: float = MOTION["control_rate"]
     replan: str = "never"
     stop_on_collision: bool = True
     goal_tolerance: float | None = None
@@ -241,6 +265,8 @@ class Scenario:
             _non_negative("scan_margin", self.scan_margin)
         _non_negative("dwell", self.dwell)
         _positive("scan_rate", self.scan_rate)
+        for name in ("max_yaw_rate", "max_accel", "max_yaw_accel", "control_rate"):
+            _positive(name, getattr(self, name))
         _non_negative("track_growth", self.track_growth)
         for name in ("goal_tolerance", "loop_cell", "step_length", "lidar_fov"):
             if getattr(self, name) is not None:
@@ -257,6 +283,7 @@ class Scenario:
             ("recovery", RECOVERY),
             ("replan", REPLAN),
             ("predict", PREDICT),
+            ("kinematics", KINEMATICS),
         ):
             if getattr(self, name) not in allowed:
                 raise _aahp.ScenarioError(f"{name}: must be one of {allowed}, got {getattr(self, name)!r}")
@@ -549,7 +576,16 @@ def _movers(v: Any) -> tuple[Any, ...]:
 # -- TOML -------------------------------------------------------------------------------------------
 
 _SECTIONS: dict[str, dict[str, str]] = {
-    "robot": {"radius": "robot_radius", "speed": "robot_speed", "step": "step_length"},
+    "robot": {
+        "radius": "robot_radius",
+        "speed": "robot_speed",
+        "step": "step_length",
+        "kinematics": "kinematics",
+        "max_yaw_rate": "max_yaw_rate",
+        "max_accel": "max_accel",
+        "max_yaw_accel": "max_yaw_accel",
+        "control_rate": "control_rate",
+    },
     "sensor": {
         "range": "sensor_range",
         "fov": "fov",

@@ -23,7 +23,7 @@ from aahp import _aahp
 from aahp.planners import APF, Planner, planner_from_name
 from aahp.replan import Replanner
 from aahp.tracking import ScanTracker, exact_discs, wall_images
-from aahp.scenario import DEFAULTS, MAX_SCANS_PER_STEP, Scenario
+from aahp.scenario import DEFAULTS, MAX_SCANS_PER_STEP, MOTION, Scenario
 
 #: Every episode ends with exactly one of these.
 OUTCOMES = ("reached", "stuck", "loop", "collision", "max_steps")
@@ -110,6 +110,13 @@ class Result:
         How often the A* reference path was re-planned (``replan="blocked"``).
     recoveries : int
         In-place turns of the ``rotate`` recovery.
+    times : ndarray (N+1,)
+        Simulated time (s) of each pose of ``path`` / ``headings``.
+    velocities : ndarray (N+1, 2)
+        ``(v, w)`` (m/s, rad/s) commanded at each pose, for the motion to the next one (the last
+        pose: the robot's final command, zero once stopped). With ``kinematics="unicycle"`` every
+        one is within the scenario's limits; with ``"jump"`` it is the mean velocity of the jump
+        (the paper's turns are instant, so ``w`` is not bounded).
     """
 
     method: str
@@ -130,6 +137,8 @@ class Result:
     time: float = 0.0
     replans: int = 0
     recoveries: int = 0
+    times: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    velocities: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     @property
     def success(self) -> bool:
@@ -247,6 +256,8 @@ def simulate(
 
     sc = scenario
     limit = sc.step_limit if max_steps is None else int(max_steps)
+    if sc.kinematics == "unicycle":
+        return _simulate_unicycle(sc, p, core, reference, planning_time, limit, record)
     gx, gy = sc.goal
     tol = sc.tolerance
     cell = sc.loop_cell or sc.step
@@ -274,6 +285,7 @@ def simulate(
         return wall_images(sc.world, discs, horizon)
     x, y, th = sc.start
     xs, ys, ths = [x], [y], [th]
+    ts = [0.0]
     safeties: list[float] = []
     visits: dict[tuple[int, int], int] = {}
     last_cell: tuple[int, int] | None = None
@@ -306,6 +318,7 @@ def simulate(
         xs.append(x)
         ys.append(y)
         ths.append(th)
+        ts.append(sim_t)
 
     t1 = time.perf_counter()
     steps = 0
@@ -420,8 +433,10 @@ def simulate(
 
     path = np.column_stack([xs, ys])
     headings = np.asarray(ths)
+    times = np.asarray(ts)
     seg = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
     dth = [abs(_wrap(b - a)) for a, b in zip(ths[:-1], ths[1:])]
+    velocities = _mean_velocities(times, seg, ths)
     return Result(
         method=getattr(p, "name", type(p).__name__),
         outcome=outcome,
@@ -441,6 +456,211 @@ def simulate(
         time=sim_t,
         replans=replanner.replans if replanner is not None else 0,
         recoveries=recoveries,
+        times=times,
+        velocities=velocities,
+    )
+
+
+def _mean_velocities(times: np.ndarray, seg: np.ndarray, ths: Sequence[float]) -> np.ndarray:
+    """``(v, w)`` at each pose: the mean velocity of the jump to the next pose (0 for the last
+    pose and for moves that take no time)."""
+    out = np.zeros((len(times), 2))
+    for k in range(len(times) - 1):
+        span = float(times[k + 1] - times[k])
+        if span > 0:
+            out[k] = (float(seg[k]) / span, _wrap(ths[k + 1] - ths[k]) / span)
+    return out
+
+
+#: With ``kinematics="unicycle"`` the planner decides again once the robot is within this fraction
+#: of a step of the point it drives to (or after two steps' time, or when there is none), at
+#: the lidar's rate. Deciding at every scan instead anchors AAHP's rotation objective to a
+#: heading the base has not yet turned from: on a 20 m box world the robot then held its start
+#: heading for 14 m (34.8 m travelled against 26.0 m with "jump"). Half a step gives the
+#: sequence of decisions of "jump", each from a pose already turned towards the last choice.
+UNICYCLE_REDECIDE = 0.5
+
+
+def _simulate_unicycle(
+    sc: Scenario, p: Planner, core: Any, reference: np.ndarray | None, planning_time: float, limit: int, record: bool
+) -> Result:
+    """The episode with ``kinematics="unicycle"``: the planner decides at ``scan_rate`` from the
+    pose the robot is at; between decisions the core's tracking law drives to the chosen point
+    with ``(v, w)`` commands at ``control_rate``, within the scenario's limits
+    (``aahp_core::motion``). Every control period's motion is checked like a jump. The episode's
+    time limit is what ``limit`` jump steps would take (``limit * step / robot_speed``)."""
+    gx, gy = sc.goal
+    tol = sc.tolerance
+    arrive = min(tol, 0.25 * sc.robot_radius)
+    cell = sc.loop_cell or sc.step
+    dt_step = sc.step / sc.robot_speed
+    period = 1.0 / sc.control_rate
+    limits = (sc.robot_speed, sc.max_yaw_rate, sc.max_accel, sc.max_yaw_accel, period)
+    law = (float(MOTION["rotate_threshold"]), float(MOTION["rotate_gain"]))
+    scan_every = max(1, int(round(sc.control_rate / sc.scan_rate)))
+    redecide = UNICYCLE_REDECIDE * sc.step
+    last_decision = -math.inf
+    max_ticks = int(math.ceil(limit * dt_step / period))
+    scene = _scene(sc)
+    check = _Checker(sc, scene)
+    lidar_fov, lidar_rays = sc.lidar
+    scan_only = sc.sensing == "scan"
+    replanner = Replanner(sc) if sc.replan == "blocked" and reference is not None else None
+    current_ref = reference
+    sensor = scene if scene is not None else sc.world
+    predicting = sc.predict in ("auto", "linear")
+    tracker = ScanTracker(sc, growth=sc.track_growth) if (scan_only and predicting) else None
+    exact_movers = predicting and not scan_only and bool(sc.movers)
+    horizon = dt_step + sc.dwell
+    rotate = sc.recovery_mode == "rotate"
+    is_apf = isinstance(p, APF)
+    inc = lidar_fov / (lidar_rays - 1) if lidar_rays > 1 else 0.0
+
+    def movers_at(t: float) -> None:
+        if scene is not None and sc.movers:
+            scene.set_moving([m.shape_at(t)._flat() for m in sc.movers])
+
+    def imaged(discs: np.ndarray | None) -> np.ndarray | None:
+        if discs is None or not len(discs) or sc.predict != "auto":
+            return discs
+        return wall_images(sc.world, discs, horizon)
+
+    x, y, th = sc.start
+    v = w = 0.0
+    xs, ys, ths, ts, cmds = [x], [y], [th], [0.0], []
+    safeties: list[float] = []
+    decisions: list[Decision] = []
+    visits: dict[tuple[int, int], int] = {}
+    last_cell: tuple[int, int] | None = None
+    outcome, reason = "max_steps", ""
+    sim_t = 0.0
+    collisions = recoveries = turns = 0
+    target: tuple[float, float] | None = None  # the point being driven to
+    heading: float | None = None  # or the heading being turned to (recovery)
+    t1 = time.perf_counter()
+    tick = 0
+    while True:
+        dg = math.hypot(gx - x, gy - y)
+        if dg <= arrive and v <= sc.max_accel * period + 1e-12:
+            outcome = "reached"  # on the goal, slow enough to stop within one period
+            break
+        if tick >= max_ticks:
+            reason = f"time limit {max_ticks * period:.1f} s ({limit} steps of {dt_step:.2f} s) reached at {_fmt(x, y)}, {dg:.2f} m from the goal"
+            break
+        due = target is None or math.hypot(target[0] - x, target[1] - y) <= redecide or sim_t - last_decision >= 2 * dt_step
+        if tick % scan_every == 0 and due:
+            last_decision = sim_t
+            movers_at(sim_t)
+            if dg <= tol and not check.static((x, y), (gx, gy)) <= sc.robot_radius:
+                target, heading = (gx, gy), None  # within tolerance and clear: onto the goal
+            else:
+                ranges = sensor.scan((x, y, th), lidar_fov, lidar_rays, sc.sensor_range) if (scan_only or replanner) else None
+                if replanner is not None and current_ref is not None and ranges is not None:
+                    seen = replanner.observe((x, y, th), ranges, lidar_fov, sim_t)
+                    if replanner.blocked(current_ref, (x, y), seen):
+                        new = replanner.replan((x, y), tick, sim_t)
+                        if new is not None:
+                            core.set_reference(new)
+                            current_ref = new
+                if scan_only and ranges is not None:
+                    discs = imaged(tracker.update((x, y, th), ranges, lidar_fov, sim_t)) if tracker is not None else None
+                    status, nx, ny, nth, safety, choice = core.step_scan(
+                        x, y, th, ranges, -0.5 * lidar_fov, inc, sc.sensor_range, sc.margin, discs, (dt_step, sc.dwell)
+                    )
+                else:
+                    discs = imaged(exact_discs(sc, sim_t, dt_step)) if exact_movers else None
+                    status, nx, ny, nth, safety, choice = core.step(x, y, th, scene, discs, (dt_step, sc.dwell))
+                if record and not is_apf:
+                    decisions.append(_decision(core, (x, y, th), choice))
+                if status == "stuck" and rotate and not is_apf:
+                    modes = ("all-round", "evade") if discs is not None and len(discs) else ("all-round",)
+                    for mode in modes:
+                        if scan_only:
+                            status, nx, ny, nth, safety, choice = core.step_recovery(
+                                mode, x, y, th, None, discs, (dt_step, sc.dwell), ranges, -0.5 * lidar_fov, inc, sc.sensor_range, sc.margin
+                            )
+                        else:
+                            status, nx, ny, nth, safety, choice = core.step_recovery(mode, x, y, th, scene, discs, (dt_step, sc.dwell))
+                        if status != "stuck":
+                            recoveries += 1
+                            break
+                if status == "stuck":
+                    if not (rotate and turns < sc.recovery_turns):
+                        outcome = "stuck"
+                        after = f" after {turns} in-place turns" if turns else ""
+                        reason = f"no feasible candidate at {_fmt(x, y)}, heading {th:.2f}{after}"
+                        break
+                    if heading is None:
+                        turns += 1
+                        recoveries += 1
+                        heading = _wrap(th + sc.recovery_turn)
+                    target = None
+                else:
+                    turns = 0
+                    safeties.append(safety)
+                    target, heading = (nx, ny), None
+        if heading is not None:
+            (nx_, ny_, nth_), (v, w) = _aahp.unicycle_turn((x, y, th), (v, w), heading, limits, law)
+            if abs(_wrap(heading - nth_)) < 1e-3:
+                heading = None
+        elif target is not None:
+            stop_in = math.hypot(target[0] - x, target[1] - y)
+            (nx_, ny_, nth_), (v, w) = _aahp.unicycle_drive((x, y, th), (v, w), target, stop_in, limits, law)
+        else:
+            nx_, ny_, nth_, v, w = x, y, th, 0.0, 0.0
+        cmds.append((v, w))
+        hit = check.move((x, y), (nx_, ny_), sim_t, sim_t + period)
+        x, y, th = nx_, ny_, nth_
+        sim_t += period
+        tick += 1
+        xs.append(x)
+        ys.append(y)
+        ths.append(th)
+        ts.append(sim_t)
+        if hit:
+            collisions += 1
+            if sc.stop_on_collision:
+                outcome, reason = "collision", f"contact with {hit}"
+                break
+        key = (int(math.floor(x / cell)), int(math.floor(y / cell)))
+        if key == last_cell:
+            continue
+        last_cell = key
+        if sc.movers and not sc.traffic_loops and any(
+            math.dist(m.center_at(sim_t), (x, y)) - m.bounding_radius <= sc.sensor_range for m in sc.movers
+        ):
+            continue
+        visits[key] = visits.get(key, 0) + 1
+        if visits[key] > sc.loop_visits:
+            outcome = "loop"
+            reason = f"entered the {cell:g} m cell at {_fmt(x, y)} more than {sc.loop_visits} times"
+            break
+    elapsed = time.perf_counter() - t1
+    path = np.column_stack([xs, ys])
+    seg = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
+    dth = [abs(_wrap(b - a)) for a, b in zip(ths[:-1], ths[1:])]
+    cmds.append((v, w) if outcome != "reached" else (0.0, 0.0))
+    return Result(
+        method=getattr(p, "name", type(p).__name__),
+        outcome=outcome,
+        path=path,
+        headings=np.asarray(ths),
+        distance=float(seg.sum()),
+        mean_heading_change=float(np.mean(dth)) if dth else 0.0,
+        mean_safety=float(np.mean(safeties)) if safeties else float("nan"),
+        steps=tick,
+        time_per_step=elapsed / max(tick, 1),
+        planning_time=planning_time,
+        decisions=decisions,
+        reference_path=current_ref,
+        reason=reason,
+        collisions=collisions,
+        min_clearance=check.min_clearance,
+        time=sim_t,
+        replans=replanner.replans if replanner is not None else 0,
+        recoveries=recoveries,
+        times=np.asarray(ts),
+        velocities=np.asarray(cmds, dtype=float).reshape(-1, 2),
     )
 
 

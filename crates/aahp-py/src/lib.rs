@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod ahp;
 mod errors;
 mod grid;
+mod motion;
 mod planner;
 mod scene;
 mod world;
@@ -19,6 +20,7 @@ fn _aahp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     ahp::register(m)?;
     world::register(m)?;
     grid::register(m)?;
+    motion::register(m)?;
     planner::register(m)?;
     scene::register(m)?;
     Ok(())
