@@ -28,6 +28,7 @@ from aahp._aahp import (
 from aahp.world import Circle, Polygon, Rect, World
 from aahp.dynamic import Mover
 from aahp.local import LocalPlanner
+from aahp.navigator import Command, LaserScan, Navigator
 from aahp.sweep import SweepError, read_sweep, sweep
 from aahp.random_maps import random_scenario, random_scenarios
 from aahp import dynamic_worlds  # registers the changing-world kinds of random_scenarios
@@ -43,8 +44,11 @@ __all__ = [
     "APF",
     "Costs",
     "DWA",
+    "Command",
     "Decision",
+    "LaserScan",
     "LocalPlanner",
+    "Navigator",
     "Mover",
     "SweepError",
     "dynamic_worlds",

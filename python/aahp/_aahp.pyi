@@ -158,6 +158,64 @@ def unicycle_turn(
 ) -> tuple[tuple[float, float, float], tuple[float, float]]:
     """One control period turning in place towards ``heading``: ``((x, y, theta), (v, w))``."""
 
+def unicycle_integrate(pose: tuple[float, float, float], velocity: tuple[float, float], dt: float) -> tuple[float, float, float]:
+    """The pose after holding (v, w) for dt s from pose (the exact arc)."""
+
+@final
+class Navigator:
+    """The robot side of an episode around a copy of a Planner (aahp_core::navigator)."""
+
+    def __new__(
+        cls,
+        planner: Planner,
+        goal: tuple[float, float],
+        kinematics: str,
+        speed: float,
+        limits: tuple[float, float, float, float, float],
+        track: tuple[float, float],
+        redecide: float,
+        tracking_margin: float,
+        goal_tolerance: float,
+        arrive: float,
+        recovery: tuple[bool, float, int],
+        horizon: tuple[float, float],
+        scan_margin: float,
+    ) -> Navigator: ...
+    def tick(
+        self,
+        t: float,
+        pose: tuple[float, float, float],
+        velocity: tuple[float, float],
+        scene: Scene | None = None,
+        exact: bool = False,
+        ranges: npt.NDArray[np.float64] | None = None,
+        angle_min: float = 0.0,
+        angle_increment: float = 0.0,
+        range_max: float = 0.0,
+        movers: npt.NDArray[np.float64] | None = None,
+    ) -> tuple[
+        float, float, str, tuple[float, float] | None, tuple[float, float, float] | None, str, bool, bool, float, int
+    ]:
+        """One tick: (v, w, status, local_goal, jump pose, reason, decided, braked, scan_safety, choice)."""
+    def last_decision(
+        self,
+    ) -> tuple[
+        npt.NDArray[np.float64],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.float64],
+        npt.NDArray[np.int64],
+        tuple[float, float] | None,
+        npt.NDArray[np.float64],
+    ]:
+        """The planner's last decision (as Planner.last_decision)."""
+    def set_reference(self, points: npt.NDArray[np.float64]) -> None:
+        """Give the planner a new reference path."""
+    @property
+    def recoveries(self) -> int:
+        """Recoveries so far."""
+    def reset(self) -> None:
+        """Forget the episode."""
+
 def motion_defaults() -> dict[str, float]:
     """The core's unicycle limits (max_speed, max_yaw_rate, max_accel, max_yaw_accel,
     control_rate) and tracking parameters (rotate_threshold, rotate_gain)."""

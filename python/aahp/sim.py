@@ -20,10 +20,10 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 
 from aahp import _aahp
-from aahp.planners import APF, Planner, planner_from_name
-from aahp.replan import Replanner
-from aahp.tracking import ScanTracker, exact_discs, wall_images
-from aahp.scenario import DEFAULTS, MAX_SCANS_PER_STEP, MOTION, Scenario
+from aahp.planners import Planner, planner_from_name
+from aahp.navigator import Command, Navigator
+from aahp.tracking import exact_discs
+from aahp.scenario import DEFAULTS, MAX_SCANS_PER_STEP, Scenario
 
 #: Every episode ends with exactly one of these.
 OUTCOMES = ("reached", "stuck", "loop", "collision", "max_steps")
@@ -246,422 +246,194 @@ def simulate(
     """
     if not isinstance(scenario, Scenario):
         raise _aahp.ScenarioError(f"scenario: expected an aahp.Scenario, got {type(scenario).__name__}")
-    p = _resolve(planner)
     if max_steps is not None and (isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or not 1 <= max_steps <= scenario_max_steps()):
         raise _aahp.ScenarioError(f"max_steps: must be an integer in [1, {scenario_max_steps()}], got {max_steps!r}")
     t0 = time.perf_counter()
-    reference = p.reference_path(scenario)
-    core = p.build(scenario, reference)
+    nav = Navigator(scenario, _resolve(planner))
     planning_time = time.perf_counter() - t0
+    limit = scenario.step_limit if max_steps is None else int(max_steps)
+    return _Host(scenario, nav, record).run(limit, planning_time)
 
-    sc = scenario
-    limit = sc.step_limit if max_steps is None else int(max_steps)
-    if sc.kinematics == "unicycle":
-        return _simulate_unicycle(sc, p, core, reference, planning_time, limit, record)
-    gx, gy = sc.goal
-    tol = sc.tolerance
-    cell = sc.loop_cell or sc.step
-    dt = sc.step / sc.robot_speed
-    scene = _scene(sc)
-    check = _Checker(sc, scene)
-    goal_blocked = scene is not None and float(scene.clearance(gx, gy)) <= sc.robot_radius and not sc.movers
-    lidar_fov, lidar_rays = sc.lidar
-    scan_only = sc.sensing == "scan"
-    replanner = Replanner(sc) if sc.replan == "blocked" and reference is not None else None
-    current_ref = reference
-    sensor = scene if scene is not None else sc.world
-    predicting = sc.predict in ("auto", "linear")
-    tracker = ScanTracker(sc, growth=sc.track_growth) if (scan_only and predicting) else None
-    exact_movers = predicting and not scan_only and bool(sc.movers)
-    horizon = dt + sc.dwell
-    rotate = sc.recovery_mode == "rotate"
-    traffic_waits = bool(sc.movers) and not sc.traffic_loops
-    mover_radii = [(m, m.bounding_radius) for m in sc.movers] if traffic_waits else []
 
-    def imaged(discs: np.ndarray | None) -> np.ndarray | None:
-        # Movers turn at walls: "auto" adds each disc's mirror image in the wall its course meets.
-        if discs is None or not len(discs) or sc.predict != "auto":
-            return discs
-        return wall_images(sc.world, discs, horizon)
-    x, y, th = sc.start
-    xs, ys, ths = [x], [y], [th]
-    ts = [0.0]
-    safeties: list[float] = []
-    visits: dict[tuple[int, int], int] = {}
-    last_cell: tuple[int, int] | None = None
-    decisions: list[Decision] = []
-    outcome, reason = "max_steps", ""
-    sim_t = 0.0
-    collisions = turns = recoveries = 0
-    is_apf = isinstance(p, APF)
+class _Host:
+    """The simulator around one :class:`~aahp.Navigator`: each tick it advances the movers,
+    scans, ticks the navigator, integrates the kinematics and checks the move; it judges the
+    episode (goal, step limit, loops, contacts) and records it."""
 
-    # The lidar's scans between two decisions (at ``scan_rate``) feed the tracker too.
-    sub = min(MAX_SCANS_PER_STEP, max(1, int(math.floor(sc.scan_rate * dt + 1e-9)))) if tracker is not None else 1
+    def __init__(self, sc: Scenario, nav: Navigator, record: bool) -> None:
+        self.sc, self.nav, self.record = sc, nav, record
+        self.scene = _scene(sc)
+        self.check = _Checker(sc, self.scene)
+        self.sensor = self.scene if self.scene is not None else sc.world
+        self.fov, self.rays = sc.lidar
+        self.inc = self.fov / (self.rays - 1) if self.rays > 1 else 0.0
+        self.scan_only = sc.sensing == "scan"
+        self.exact_movers = sc.predict in ("auto", "linear") and not self.scan_only and bool(sc.movers)
+        self.unicycle = sc.kinematics == "unicycle"
+        self.dt = nav.step_time if not self.unicycle else nav.period
+        # Jump: the lidar's scans between two decisions (at scan_rate) feed the tracker too.
+        self.sub = min(MAX_SCANS_PER_STEP, max(1, int(math.floor(sc.scan_rate * nav.step_time + 1e-9)))) if nav.tracker is not None else 1
+        # Unicycle: a scan every this many control periods.
+        self.scan_every = max(1, int(round(sc.control_rate / sc.scan_rate)))
 
-    def movers_at(t: float) -> None:
-        if scene is not None and sc.movers:
-            scene.set_moving([m.shape_at(t)._flat() for m in sc.movers])
+    def movers_at(self, t: float) -> None:
+        if self.scene is not None and self.sc.movers:
+            self.scene.set_moving([m.shape_at(t)._flat() for m in self.sc.movers])
 
-    def lidar(pose: tuple[float, float, float]) -> np.ndarray:
-        return sensor.scan(pose, lidar_fov, lidar_rays, sc.sensor_range)
+    def lidar(self, pose: tuple[float, float, float]) -> np.ndarray:
+        return self.sensor.scan(pose, self.fov, self.rays, self.sc.sensor_range)
 
-    def between(ax: float, ay: float, bx: float, by: float, bth: float, t0: float) -> None:
-        if tracker is None:
+    def between(self, a: tuple[float, float], b: tuple[float, float, float], t0: float) -> None:
+        """Jump kinematics: the scans the tracker takes during a move from ``a`` to ``b``."""
+        if self.nav.tracker is None or not self.scan_only:
             return
-        for k in range(1, sub):
-            f = k / sub
-            movers_at(t0 + f * dt)
-            pk = (ax + f * (bx - ax), ay + f * (by - ay), bth)
-            tracker.observe(pk, lidar(pk), lidar_fov, t0 + f * dt)
+        for k in range(1, self.sub):
+            f = k / self.sub
+            self.movers_at(t0 + f * self.dt)
+            pk = (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), b[2])
+            self.nav.observe(t0 + f * self.dt, pk, self.lidar(pk), self.fov)
 
-    def record_pose() -> None:
-        xs.append(x)
-        ys.append(y)
-        ths.append(th)
-        ts.append(sim_t)
-
-    t1 = time.perf_counter()
-    steps = 0
-    while True:
-        dg = math.hypot(gx - x, gy - y)
-        if dg <= tol:
-            if dg == 0.0:
-                outcome = "reached"
-                break
-            # Within tolerance: drive straight onto the goal when that move is clear.
-            t_end = sim_t + dg / sc.robot_speed
-            hit = check.move((x, y), (gx, gy), sim_t, t_end)
-            if not hit:
-                th = math.atan2(gy - y, gx - x)
-                x, y, sim_t = gx, gy, t_end
-                record_pose()
-                steps += 1
-                outcome = "reached"
-                break
-        if goal_blocked and dg <= sc.sensor_range:
-            outcome = "stuck"
-            reason = f"the goal {_fmt(gx, gy)} is occupied by an obstacle not on the map (seen from {_fmt(x, y)})"
-            break
-        if steps >= limit:
-            outcome = "max_steps"
-            reason = f"step limit {limit} reached at {_fmt(x, y)}, {dg:.2f} m from the goal"
-            break
-        movers_at(sim_t)
-        ranges = lidar((x, y, th)) if (scan_only or replanner) else None
-        if replanner is not None and current_ref is not None and ranges is not None:
-            seen = replanner.observe((x, y, th), ranges, lidar_fov, sim_t)
-            if replanner.blocked(current_ref, (x, y), seen):
-                new = replanner.replan((x, y), steps, sim_t)
-                if new is not None:
-                    core.set_reference(new)
-                    current_ref = new
-        if scan_only and ranges is not None:
-            inc = lidar_fov / (lidar_rays - 1) if lidar_rays > 1 else 0.0
-            discs = imaged(tracker.update((x, y, th), ranges, lidar_fov, sim_t)) if tracker is not None else None
-            status, nx, ny, nth, safety, choice = core.step_scan(
-                x, y, th, ranges, -0.5 * lidar_fov, inc, sc.sensor_range, sc.margin, discs, (dt, sc.dwell)
+    def tick(self, t: float, pose: tuple[float, float, float], vel: tuple[float, float], tick: int) -> Command:
+        """Scan (or the exact world) and one navigator tick."""
+        nav, sc = self.nav, self.sc
+        self.movers_at(t)
+        if self.scan_only:
+            if self.unicycle and tick % self.scan_every:
+                return nav._tick(t, pose, vel)
+            ranges = self.lidar(pose)
+            discs = nav.perceive(t, pose, ranges, self.fov)
+            return nav._tick(
+                t, pose, vel, ranges=ranges, angle_min=-0.5 * self.fov, angle_increment=self.inc,
+                range_max=sc.sensor_range, movers=discs,
             )
-        else:
-            discs = imaged(exact_discs(sc, sim_t, dt)) if exact_movers else None
-            status, nx, ny, nth, safety, choice = core.step(x, y, th, scene, discs, (dt, sc.dwell))
-        if record and not is_apf:
-            decisions.append(_decision(core, (x, y, th), choice))
-        if status == "stuck" and rotate and not is_apf:
-            # The way out: the best feasible candidate all round the robot (it turns to that
-            # heading and moves there); failing that, a turn in place below.
-            modes = ("all-round", "evade") if discs is not None and len(discs) else ("all-round",)
-            for mode in modes:
-                if scan_only:
-                    status, nx, ny, nth, safety, choice = core.step_recovery(
-                        mode, x, y, th, None, discs, (dt, sc.dwell), ranges, -0.5 * lidar_fov, inc, sc.sensor_range, sc.margin
-                    )
-                else:
-                    status, nx, ny, nth, safety, choice = core.step_recovery(mode, x, y, th, scene, discs, (dt, sc.dwell))
-                if status != "stuck":
-                    break
-            if status != "stuck":
-                recoveries += 1
-                if record:
-                    decisions.pop()  # the forward decision that found nothing; the all-round one is not recorded
-        if status == "stuck":
-            if rotate and turns < sc.recovery_turns:
-                # Turn in place (a turn takes one step's time; movers keep moving).
-                turns += 1
-                recoveries += 1
-                hit = check.move((x, y), (x, y), sim_t, sim_t + dt)
-                between(x, y, x, y, _wrap(th + sc.recovery_turn), sim_t)
-                sim_t += dt
-                th = _wrap(th + sc.recovery_turn)
-                record_pose()
-                if hit:
-                    collisions += 1
-                    if sc.stop_on_collision:
-                        outcome, reason = "collision", f"contact with {hit} while turning in place"
-                        break
-                continue
-            outcome = "stuck"
-            after = f" after {turns} in-place turns" if turns else ""
-            reason = f"no feasible candidate at {_fmt(x, y)}, heading {th:.2f}{after}"
-            break
-        turns = 0
-        hit = check.move((x, y), (nx, ny), sim_t, sim_t + dt)
-        between(x, y, nx, ny, nth, sim_t)
-        safeties.append(safety)
-        x, y, th = nx, ny, nth
-        sim_t += dt
-        record_pose()
-        steps += 1
-        if hit:
-            collisions += 1
-            if sc.stop_on_collision:
-                outcome, reason = "collision", f"contact with {hit}"
+        if nav.replanner is not None and (not self.unicycle or tick % self.scan_every == 0):
+            nav.perceive(t, pose, self.lidar(pose), self.fov)
+        discs = nav.imaged(exact_discs(sc, t, nav.step_time)) if self.exact_movers else None
+        if self.scene is not None:
+            return nav._tick(t, pose, vel, scene=self.scene, movers=discs)
+        return nav._tick(t, pose, vel, exact=True, movers=discs)
+
+    def run(self, limit: int, planning_time: float) -> Result:
+        sc, nav, check = self.sc, self.nav, self.check
+        gx, gy = sc.goal
+        cell = sc.loop_cell or sc.step
+        goal_blocked = self.scene is not None and float(self.scene.clearance(gx, gy)) <= sc.robot_radius and not sc.movers
+        traffic_waits = bool(sc.movers) and not sc.traffic_loops
+        mover_radii = [(m, m.bounding_radius) for m in sc.movers] if traffic_waits else []
+        # Jump: ``limit`` moves; unicycle: the time they would take, in control periods.
+        max_ticks = limit if not self.unicycle else int(math.ceil(limit * nav.step_time / nav.period))
+        x, y, th = sc.start
+        v = w = 0.0
+        xs, ys, ths, ts, cmds = [x], [y], [th], [0.0], []
+        safeties: list[float] = []
+        decisions: list[Decision] = []
+        visits: dict[tuple[int, int], int] = {}
+        last_cell: tuple[int, int] | None = None
+        outcome, reason = "max_steps", ""
+        sim_t = 0.0
+        collisions = steps = ticks = 0
+        record_decisions = self.record and not nav.is_apf
+        t1 = time.perf_counter()
+        while True:
+            dg = math.hypot(gx - x, gy - y)
+            if goal_blocked and dg <= sc.sensor_range:
+                outcome = "stuck"
+                reason = f"the goal {_fmt(gx, gy)} is occupied by an obstacle not on the map (seen from {_fmt(x, y)})"
                 break
-        key = (int(math.floor(x / cell)), int(math.floor(y / cell)))
-        if key == last_cell:
-            continue  # still in the same cell: not a new entry (a slow robot is not looping)
-        last_cell = key
-        if traffic_waits and any(math.dist(m.center_at(sim_t), (x, y)) - m_r <= sc.sensor_range for m, m_r in mover_radii):
-            continue  # dodging walkers in view is waiting for traffic, not the paper's loop
-        visits[key] = visits.get(key, 0) + 1
-        if visits[key] > sc.loop_visits:
-            outcome = "loop"
-            reason = f"entered the {cell:g} m cell at {_fmt(x, y)} more than {sc.loop_visits} times"
-            if dg <= tol:
-                reason += "; the goal is within tolerance but the straight move onto it is blocked"
-            break
-    elapsed = time.perf_counter() - t1
-
-    path = np.column_stack([xs, ys])
-    headings = np.asarray(ths)
-    times = np.asarray(ts)
-    seg = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
-    dth = [abs(_wrap(b - a)) for a, b in zip(ths[:-1], ths[1:])]
-    velocities = _mean_velocities(times, seg, ths)
-    return Result(
-        method=getattr(p, "name", type(p).__name__),
-        outcome=outcome,
-        path=path,
-        headings=headings,
-        distance=float(seg.sum()),
-        mean_heading_change=float(np.mean(dth)) if dth else 0.0,
-        mean_safety=float(np.mean(safeties)) if safeties else float("nan"),
-        steps=steps,
-        time_per_step=elapsed / max(steps, 1),
-        planning_time=planning_time,
-        decisions=decisions,
-        reference_path=current_ref,
-        reason=reason,
-        collisions=collisions,
-        min_clearance=check.min_clearance,
-        time=sim_t,
-        replans=replanner.replans if replanner is not None else 0,
-        recoveries=recoveries,
-        times=times,
-        velocities=velocities,
-    )
-
-
-def _mean_velocities(times: np.ndarray, seg: np.ndarray, ths: Sequence[float]) -> np.ndarray:
-    """``(v, w)`` at each pose: the mean velocity of the jump to the next pose (0 for the last
-    pose and for moves that take no time)."""
-    out = np.zeros((len(times), 2))
-    for k in range(len(times) - 1):
-        span = float(times[k + 1] - times[k])
-        if span > 0:
-            out[k] = (float(seg[k]) / span, _wrap(ths[k + 1] - ths[k]) / span)
-    return out
-
-
-#: With ``kinematics="unicycle"`` the planner decides again once the robot is within this fraction
-#: of a step of the point it drives to (or after two steps' time, or when there is none), at
-#: the lidar's rate. Deciding at every scan instead anchors AAHP's rotation objective to a
-#: heading the base has not yet turned from: on a 20 m box world the robot then held its start
-#: heading for 14 m (34.8 m travelled against 26.0 m with "jump"). Half a step gives the
-#: sequence of decisions of "jump", each from a pose already turned towards the last choice.
-UNICYCLE_REDECIDE = 0.5
-
-
-def _simulate_unicycle(
-    sc: Scenario, p: Planner, core: Any, reference: np.ndarray | None, planning_time: float, limit: int, record: bool
-) -> Result:
-    """The episode with ``kinematics="unicycle"``: the planner decides at ``scan_rate`` from the
-    pose the robot is at; between decisions the core's tracking law drives to the chosen point
-    with ``(v, w)`` commands at ``control_rate``, within the scenario's limits
-    (``aahp_core::motion``). Every control period's motion is checked like a jump. The episode's
-    time limit is what ``limit`` jump steps would take (``limit * step / robot_speed``)."""
-    gx, gy = sc.goal
-    tol = sc.tolerance
-    arrive = min(tol, 0.25 * sc.robot_radius)
-    cell = sc.loop_cell or sc.step
-    dt_step = sc.step / sc.robot_speed
-    period = 1.0 / sc.control_rate
-    limits = (sc.robot_speed, sc.max_yaw_rate, sc.max_accel, sc.max_yaw_accel, period)
-    law = (float(MOTION["rotate_threshold"]), float(MOTION["rotate_gain"]))
-    scan_every = max(1, int(round(sc.control_rate / sc.scan_rate)))
-    redecide = UNICYCLE_REDECIDE * sc.step
-    last_decision = -math.inf
-    max_ticks = int(math.ceil(limit * dt_step / period))
-    scene = _scene(sc)
-    check = _Checker(sc, scene)
-    lidar_fov, lidar_rays = sc.lidar
-    scan_only = sc.sensing == "scan"
-    replanner = Replanner(sc) if sc.replan == "blocked" and reference is not None else None
-    current_ref = reference
-    sensor = scene if scene is not None else sc.world
-    predicting = sc.predict in ("auto", "linear")
-    tracker = ScanTracker(sc, growth=sc.track_growth) if (scan_only and predicting) else None
-    exact_movers = predicting and not scan_only and bool(sc.movers)
-    horizon = dt_step + sc.dwell
-    rotate = sc.recovery_mode == "rotate"
-    is_apf = isinstance(p, APF)
-    inc = lidar_fov / (lidar_rays - 1) if lidar_rays > 1 else 0.0
-
-    def movers_at(t: float) -> None:
-        if scene is not None and sc.movers:
-            scene.set_moving([m.shape_at(t)._flat() for m in sc.movers])
-
-    def imaged(discs: np.ndarray | None) -> np.ndarray | None:
-        if discs is None or not len(discs) or sc.predict != "auto":
-            return discs
-        return wall_images(sc.world, discs, horizon)
-
-    x, y, th = sc.start
-    v = w = 0.0
-    xs, ys, ths, ts, cmds = [x], [y], [th], [0.0], []
-    safeties: list[float] = []
-    decisions: list[Decision] = []
-    visits: dict[tuple[int, int], int] = {}
-    last_cell: tuple[int, int] | None = None
-    outcome, reason = "max_steps", ""
-    sim_t = 0.0
-    collisions = recoveries = turns = 0
-    target: tuple[float, float] | None = None  # the point being driven to
-    heading: float | None = None  # or the heading being turned to (recovery)
-    t1 = time.perf_counter()
-    tick = 0
-    while True:
-        dg = math.hypot(gx - x, gy - y)
-        if dg <= arrive and v <= sc.max_accel * period + 1e-12:
-            outcome = "reached"  # on the goal, slow enough to stop within one period
-            break
-        if tick >= max_ticks:
-            reason = f"time limit {max_ticks * period:.1f} s ({limit} steps of {dt_step:.2f} s) reached at {_fmt(x, y)}, {dg:.2f} m from the goal"
-            break
-        due = target is None or math.hypot(target[0] - x, target[1] - y) <= redecide or sim_t - last_decision >= 2 * dt_step
-        if tick % scan_every == 0 and due:
-            last_decision = sim_t
-            movers_at(sim_t)
-            if dg <= tol and not check.static((x, y), (gx, gy)) <= sc.robot_radius:
-                target, heading = (gx, gy), None  # within tolerance and clear: onto the goal
+            if (steps if not self.unicycle else ticks) >= max_ticks and dg > 0:
+                if self.unicycle:
+                    reason = f"time limit {max_ticks * nav.period:.1f} s ({limit} steps of {nav.step_time:.2f} s) reached at {_fmt(x, y)}, {dg:.2f} m from the goal"
+                else:
+                    reason = f"step limit {limit} reached at {_fmt(x, y)}, {dg:.2f} m from the goal"
+                break
+            cmd = self.tick(sim_t, (x, y, th), (v, w), ticks)
+            if cmd.status == "reached":
+                outcome = "reached"
+                break
+            if cmd.status == "stuck":
+                outcome, reason = "stuck", cmd.reason
+                break
+            if cmd.decided and record_decisions and cmd.status == "driving":
+                decisions.append(_decision(nav, (x, y, th), cmd.choice))
+            if self.unicycle:
+                v, w = cmd.v, cmd.w
+                nx, ny, nth = _aahp.unicycle_integrate((x, y, th), (v, w), nav.period)
+                duration = nav.period
+                turn = False
             else:
-                ranges = sensor.scan((x, y, th), lidar_fov, lidar_rays, sc.sensor_range) if (scan_only or replanner) else None
-                if replanner is not None and current_ref is not None and ranges is not None:
-                    seen = replanner.observe((x, y, th), ranges, lidar_fov, sim_t)
-                    if replanner.blocked(current_ref, (x, y), seen):
-                        new = replanner.replan((x, y), tick, sim_t)
-                        if new is not None:
-                            core.set_reference(new)
-                            current_ref = new
-                if scan_only and ranges is not None:
-                    discs = imaged(tracker.update((x, y, th), ranges, lidar_fov, sim_t)) if tracker is not None else None
-                    status, nx, ny, nth, safety, choice = core.step_scan(
-                        x, y, th, ranges, -0.5 * lidar_fov, inc, sc.sensor_range, sc.margin, discs, (dt_step, sc.dwell)
-                    )
-                else:
-                    discs = imaged(exact_discs(sc, sim_t, dt_step)) if exact_movers else None
-                    status, nx, ny, nth, safety, choice = core.step(x, y, th, scene, discs, (dt_step, sc.dwell))
-                if record and not is_apf:
-                    decisions.append(_decision(core, (x, y, th), choice))
-                if status == "stuck" and rotate and not is_apf:
-                    modes = ("all-round", "evade") if discs is not None and len(discs) else ("all-round",)
-                    for mode in modes:
-                        if scan_only:
-                            status, nx, ny, nth, safety, choice = core.step_recovery(
-                                mode, x, y, th, None, discs, (dt_step, sc.dwell), ranges, -0.5 * lidar_fov, inc, sc.sensor_range, sc.margin
-                            )
-                        else:
-                            status, nx, ny, nth, safety, choice = core.step_recovery(mode, x, y, th, scene, discs, (dt_step, sc.dwell))
-                        if status != "stuck":
-                            recoveries += 1
-                            break
-                if status == "stuck":
-                    if not (rotate and turns < sc.recovery_turns):
-                        outcome = "stuck"
-                        after = f" after {turns} in-place turns" if turns else ""
-                        reason = f"no feasible candidate at {_fmt(x, y)}, heading {th:.2f}{after}"
-                        break
-                    if heading is None:
-                        turns += 1
-                        recoveries += 1
-                        heading = _wrap(th + sc.recovery_turn)
-                    target = None
-                else:
-                    turns = 0
-                    safeties.append(safety)
-                    target, heading = (nx, ny), None
-        if heading is not None:
-            (nx_, ny_, nth_), (v, w) = _aahp.unicycle_turn((x, y, th), (v, w), heading, limits, law)
-            if abs(_wrap(heading - nth_)) < 1e-3:
-                heading = None
-        elif target is not None:
-            stop_in = math.hypot(target[0] - x, target[1] - y)
-            (nx_, ny_, nth_), (v, w) = _aahp.unicycle_drive((x, y, th), (v, w), target, stop_in, limits, law)
-        else:
-            nx_, ny_, nth_, v, w = x, y, th, 0.0, 0.0
-        cmds.append((v, w))
-        hit = check.move((x, y), (nx_, ny_), sim_t, sim_t + period)
-        x, y, th = nx_, ny_, nth_
-        sim_t += period
-        tick += 1
-        xs.append(x)
-        ys.append(y)
-        ths.append(th)
-        ts.append(sim_t)
-        if hit:
-            collisions += 1
-            if sc.stop_on_collision:
-                outcome, reason = "collision", f"contact with {hit}"
+                assert cmd.pose is not None
+                nx, ny, nth = cmd.pose
+                v, w = cmd.v, cmd.w
+                # The recovery's turn in place (a planner's own standing turn, DWA's, is a step).
+                turn = cmd.status == "recovering" and nx == x and ny == y
+                # A decided move or a turn takes one step's time; the straight move onto the goal
+                # takes its length over the speed.
+                duration = self.dt if (cmd.decided or turn) else math.hypot(nx - x, ny - y) / sc.robot_speed
+            cmds.append((v, w))
+            hit = check.move((x, y), (nx, ny), sim_t, sim_t + duration)
+            if not self.unicycle:
+                self.between((x, y), (nx, ny, nth), sim_t)
+            if cmd.decided and not turn and math.isfinite(cmd.scan_safety):
+                safeties.append(cmd.scan_safety)
+            x, y, th = nx, ny, nth
+            sim_t += duration
+            ticks += 1
+            xs.append(x)
+            ys.append(y)
+            ths.append(th)
+            ts.append(sim_t)
+            if hit:
+                collisions += 1
+                if sc.stop_on_collision:
+                    outcome = "collision"
+                    reason = f"contact with {hit} while turning in place" if turn else f"contact with {hit}"
+                    break
+            if turn:
+                continue  # a turn in place is not a move: no step, no loop cell entry
+            steps += 1
+            if not self.unicycle and x == gx and y == gy:
+                outcome = "reached"
                 break
-        key = (int(math.floor(x / cell)), int(math.floor(y / cell)))
-        if key == last_cell:
-            continue
-        last_cell = key
-        if sc.movers and not sc.traffic_loops and any(
-            math.dist(m.center_at(sim_t), (x, y)) - m.bounding_radius <= sc.sensor_range for m in sc.movers
-        ):
-            continue
-        visits[key] = visits.get(key, 0) + 1
-        if visits[key] > sc.loop_visits:
-            outcome = "loop"
-            reason = f"entered the {cell:g} m cell at {_fmt(x, y)} more than {sc.loop_visits} times"
-            break
-    elapsed = time.perf_counter() - t1
-    path = np.column_stack([xs, ys])
-    seg = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
-    dth = [abs(_wrap(b - a)) for a, b in zip(ths[:-1], ths[1:])]
-    cmds.append((v, w) if outcome != "reached" else (0.0, 0.0))
-    return Result(
-        method=getattr(p, "name", type(p).__name__),
-        outcome=outcome,
-        path=path,
-        headings=np.asarray(ths),
-        distance=float(seg.sum()),
-        mean_heading_change=float(np.mean(dth)) if dth else 0.0,
-        mean_safety=float(np.mean(safeties)) if safeties else float("nan"),
-        steps=tick,
-        time_per_step=elapsed / max(tick, 1),
-        planning_time=planning_time,
-        decisions=decisions,
-        reference_path=current_ref,
-        reason=reason,
-        collisions=collisions,
-        min_clearance=check.min_clearance,
-        time=sim_t,
-        replans=replanner.replans if replanner is not None else 0,
-        recoveries=recoveries,
-        times=np.asarray(ts),
-        velocities=np.asarray(cmds, dtype=float).reshape(-1, 2),
-    )
+            key = (int(math.floor(x / cell)), int(math.floor(y / cell)))
+            if key == last_cell:
+                continue  # still in the same cell: not a new entry (a slow robot is not looping)
+            last_cell = key
+            if traffic_waits and any(math.dist(m.center_at(sim_t), (x, y)) - m_r <= sc.sensor_range for m, m_r in mover_radii):
+                continue  # dodging walkers in view is waiting for traffic, not the paper's loop
+            visits[key] = visits.get(key, 0) + 1
+            if visits[key] > sc.loop_visits:
+                outcome = "loop"
+                reason = f"entered the {cell:g} m cell at {_fmt(x, y)} more than {sc.loop_visits} times"
+                if dg <= sc.tolerance:
+                    reason += "; the goal is within tolerance but the straight move onto it is blocked"
+                break
+        elapsed = time.perf_counter() - t1
+        cmds.append((0.0, 0.0) if outcome == "reached" else (v, w))
+        path = np.column_stack([xs, ys])
+        seg = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
+        dth = [abs(_wrap(b - a)) for a, b in zip(ths[:-1], ths[1:])]
+        return Result(
+            method=getattr(nav.planner, "name", type(nav.planner).__name__),
+            outcome=outcome,
+            path=path,
+            headings=np.asarray(ths),
+            distance=float(seg.sum()),
+            mean_heading_change=float(np.mean(dth)) if dth else 0.0,
+            mean_safety=float(np.mean(safeties)) if safeties else float("nan"),
+            steps=steps if not self.unicycle else ticks,
+            time_per_step=elapsed / max(steps if not self.unicycle else ticks, 1),
+            planning_time=planning_time,
+            decisions=decisions,
+            reference_path=nav.current_reference,
+            reason=reason,
+            collisions=collisions,
+            min_clearance=check.min_clearance,
+            time=sim_t,
+            replans=nav.replans,
+            recoveries=nav.recoveries,
+            times=np.asarray(ts),
+            velocities=np.asarray(cmds, dtype=float).reshape(-1, 2),
+        )
 
 
 def scenario_max_steps() -> int:
@@ -669,8 +441,8 @@ def scenario_max_steps() -> int:
     return int(DEFAULTS["episode"]["max_steps"])
 
 
-def _decision(core: _aahp.Planner, pose: tuple[float, float, float], choice: int) -> Decision:
-    pts, feas, objs, winners, ref, glob = core.last_decision()
+def _decision(nav: Navigator, pose: tuple[float, float, float], choice: int) -> Decision:
+    pts, feas, objs, winners, ref, glob = nav.last_decision()
     return Decision(
         pose=pose,
         candidates=pts,

@@ -9,7 +9,8 @@
 //! - [`world`]: the robot's world as `parry2d` shapes in one BVH, ray-cast lidar and clearance;
 //! - [`grid`]: occupancy grids, rasterisation with inflation, 8-connected octile A*;
 //! - [`planner`]: the per-step decisions of AHP, AAHP and APF;
-//! - [`motion`]: unicycle kinematics under speed and acceleration limits, and the tracking law.
+//! - [`motion`]: unicycle kinematics under speed and acceleration limits, and the tracking law;
+//! - [`navigator`]: the robot side of an episode, one call per control tick.
 //!
 //! Units are metres and radians everywhere; angles are wrapped to (-pi, pi]. Grid arrays are
 //! indexed `[row, col]`, row-major. Objectives are always in the order (distance, rotation, safety).
@@ -21,6 +22,7 @@ pub mod ahp;
 pub mod error;
 pub mod grid;
 pub mod motion;
+pub mod navigator;
 pub mod planner;
 pub mod world;
 

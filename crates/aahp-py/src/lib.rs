@@ -9,6 +9,7 @@ mod ahp;
 mod errors;
 mod grid;
 mod motion;
+mod navigator;
 mod planner;
 mod scene;
 mod world;
@@ -21,6 +22,7 @@ fn _aahp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     world::register(m)?;
     grid::register(m)?;
     motion::register(m)?;
+    navigator::register(m)?;
     planner::register(m)?;
     scene::register(m)?;
     Ok(())

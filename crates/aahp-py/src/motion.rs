@@ -80,6 +80,19 @@ fn turn_py(
     Ok(out(c, p))
 }
 
+/// The pose after holding `(v, w)` for `dt` s from `pose` (the exact arc): the simulator's
+/// kinematics.
+#[pyfunction]
+#[pyo3(name = "unicycle_integrate")]
+fn integrate_py(pose: (f64, f64, f64), velocity: (f64, f64), dt: f64) -> (f64, f64, f64) {
+    let p = motion::integrate(
+        Pose2::new(pose.0, pose.1, pose.2),
+        Twist::new(velocity.0, velocity.1),
+        dt,
+    );
+    (p.x, p.y, p.theta)
+}
+
 /// The core's default limits and tracking parameters.
 #[pyfunction]
 #[pyo3(name = "motion_defaults")]
@@ -102,5 +115,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(drive_py, m)?)?;
     m.add_function(wrap_pyfunction!(turn_py, m)?)?;
     m.add_function(wrap_pyfunction!(defaults_py, m)?)?;
+    m.add_function(wrap_pyfunction!(integrate_py, m)?)?;
     Ok(())
 }

@@ -65,7 +65,10 @@ fn costs(c: CostArgs) -> CostConfig {
     }
 }
 
-fn rows<const N: usize>(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<[f64; N]>> {
+pub(crate) fn rows<const N: usize>(
+    a: &PyReadonlyArray2<'_, f64>,
+    what: &str,
+) -> PyResult<Vec<[f64; N]>> {
     let shape = a.shape();
     if shape[1] != N {
         return Err(ShapeError::new_err(format!(
@@ -90,8 +93,8 @@ fn target(use_astar: bool) -> Target {
 /// The per-step decision core of one planner in one world (`aahp._aahp.Planner`).
 #[pyclass(name = "Planner", module = "aahp._aahp")]
 pub struct PyPlanner {
-    world: Py<PyWorld>,
-    inner: Planner,
+    pub(crate) world: Py<PyWorld>,
+    pub(crate) inner: Planner,
 }
 
 impl PyPlanner {
@@ -306,38 +309,8 @@ impl PyPlanner {
 
     /// The last step's candidates `(points (g,2), feasible (g,), objectives (g,3),
     /// local_winners (m,), reference point or None, global objectives (m,3) or (0,3))`.
-    #[allow(clippy::type_complexity)]
-    fn last_decision<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> (
-        Bound<'py, PyArray2<f64>>,
-        Bound<'py, PyArray1<bool>>,
-        Bound<'py, PyArray2<f64>>,
-        Bound<'py, PyArray1<i64>>,
-        Option<(f64, f64)>,
-        Bound<'py, PyArray2<f64>>,
-    ) {
-        let c = self.inner.candidates();
-        let glob = self.inner.global_objectives();
-        let glob = numpy::ndarray::Array2::from_shape_fn((glob.len(), 3), |(i, j)| glob[i][j]);
-        let g = c.len();
-        let pts = numpy::ndarray::Array2::from_shape_fn((g, 2), |(i, j)| c.points[i][j]);
-        let objs = numpy::ndarray::Array2::from_shape_fn((g, 3), |(i, j)| c.objectives[i][j]);
-        let winners: Vec<i64> = self
-            .inner
-            .local_winners()
-            .iter()
-            .map(|&w| w as i64)
-            .collect();
-        (
-            pts.into_pyarray(py),
-            c.feasible.clone().into_pyarray(py),
-            objs.into_pyarray(py),
-            winners.into_pyarray(py),
-            self.inner.reference_point().map(|p| (p[0], p[1])),
-            glob.into_pyarray(py),
-        )
+    fn last_decision<'py>(&self, py: Python<'py>) -> Decision<'py> {
+        last_decision(py, &self.inner)
     }
 
     /// One recovery decision (`mode`: "all-round" candidates, or the "evade" move); arguments as
@@ -478,7 +451,7 @@ fn recover<S: aahp_core::planner::Sensed>(
 
 /// Moving discs from an `(n, 5)` array `(cx, cy, vx, vy, radius)` or an `(n, 6)` one whose
 /// last column is the radius's growth (m/s) over the prediction.
-fn discs(a: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Vec<MovingDisc>> {
+pub(crate) fn discs(a: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Vec<MovingDisc>> {
     let Some(a) = a else { return Ok(Vec::new()) };
     let disc = |r: &[f64], growth: f64| MovingDisc {
         center: [r[0], r[1]],
@@ -496,6 +469,35 @@ fn discs(a: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Vec<MovingDisc>> {
         .iter()
         .map(|r| disc(r, 0.0))
         .collect())
+}
+
+/// The arrays of [`PyPlanner::last_decision`].
+pub(crate) type Decision<'py> = (
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray2<f64>>,
+    Bound<'py, PyArray1<i64>>,
+    Option<(f64, f64)>,
+    Bound<'py, PyArray2<f64>>,
+);
+
+/// The last decision of `planner` as arrays.
+pub(crate) fn last_decision<'py>(py: Python<'py>, planner: &Planner) -> Decision<'py> {
+    let c = planner.candidates();
+    let glob = planner.global_objectives();
+    let glob = numpy::ndarray::Array2::from_shape_fn((glob.len(), 3), |(i, j)| glob[i][j]);
+    let g = c.len();
+    let pts = numpy::ndarray::Array2::from_shape_fn((g, 2), |(i, j)| c.points[i][j]);
+    let objs = numpy::ndarray::Array2::from_shape_fn((g, 3), |(i, j)| c.objectives[i][j]);
+    let winners: Vec<i64> = planner.local_winners().iter().map(|&w| w as i64).collect();
+    (
+        pts.into_pyarray(py),
+        c.feasible.clone().into_pyarray(py),
+        objs.into_pyarray(py),
+        winners.into_pyarray(py),
+        planner.reference_point().map(|p| (p[0], p[1])),
+        glob.into_pyarray(py),
+    )
 }
 
 /// `(status, x, y, theta, scan_safety, choice)` of one core step.

@@ -263,6 +263,22 @@ impl Planner {
         self.dwa.reset();
     }
 
+    /// Plan for a disc of radius `r` (m) instead of the sensor's robot radius (a controller
+    /// whose path leaves the checked chord plans with a margin: [`crate::navigator`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] unless `r` is finite and > 0.
+    pub fn set_robot_radius(&mut self, r: f64) -> Result<()> {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(Error::InvalidValue(format!(
+                "robot radius must be finite and > 0, got {r}"
+            )));
+        }
+        self.sensor.robot_radius = r;
+        self.all_round = None;
+        Ok(())
+    }
+
     /// Take one decision from `pose` in the exact `world` and return the next pose.
     ///
     /// One call does the robot's scan, the candidates and their objectives, the local and global

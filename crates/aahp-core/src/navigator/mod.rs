@@ -1,0 +1,742 @@
+//! The robot side of an episode, one call per control tick: [`Navigator::tick`].
+//!
+//! The same object runs in the simulator and on a robot (the ROS 2 node hosts it there). It reads
+//! like Nav2's controller server, each part with one job:
+//!
+//! 1. **goal checker**: standing on the goal is `Reached`; within `goal_tolerance` the robot
+//!    drives straight onto it when that move is clear in what it knows;
+//! 2. **planner**: one decision of any [`Planner`] (AAHP, AHP, APF, DWA, pure pursuit) from the
+//!    exact world or from the latest scan, with the moving discs it is given;
+//! 3. **recovery** (`rotate`): the best move all round, then the evasive move away from moving
+//!    discs (AHP family and DWA; APF has no field of view), then turns in place of
+//!    `recovery_turn`, at most `recovery_turns` in a row; then `Stuck` with a reason;
+//! 4. **controller**: with [`Kinematics::Jump`] (the paper) the command is the chosen pose
+//!    itself; with [`Kinematics::Unicycle`] the tracking law of [`crate::motion`] drives to the
+//!    chosen point with `(v, w)` within the limits, a new decision is taken once the robot is
+//!    within `redecide` of it (or after two steps' time), and a **collision guard** brakes when
+//!    the commanded arc, held until the base could stop, would bring the robot's disc within its
+//!    radius of what it knows (the chord the planner checked and the arc the base drives differ).
+//!
+//! Perception (the tracker of moving obstacles) and memory (the seen cells, the re-planned A*
+//! path) feed the planner through the discs and the reference path ([`Navigator::planner_mut`]).
+
+use crate::error::{Error, Result};
+use crate::motion::{self, TrackConfig, Twist, UnicycleLimits};
+use crate::planner::{LaserScan, Method, MovingDisc, Planner, ScanMode, Sensed, Step, StepStatus};
+use crate::world::{wrap_angle, Pose2, ScanCloud};
+
+/// How the robot moves.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Kinematics {
+    /// The paper's model: the robot is placed on the chosen pose; a step of length `s` takes
+    /// `s / speed` seconds and a turn in place one step's time.
+    Jump {
+        /// m/s.
+        speed: f64,
+    },
+    /// Velocity commands within limits at a control rate ([`crate::motion`]).
+    Unicycle {
+        /// Speeds, accelerations and the control period.
+        limits: UnicycleLimits,
+        /// The tracking law's parameters.
+        track: TrackConfig,
+        /// Decide again once the robot is this close (m) to the point it drives to.
+        redecide: f64,
+        /// The planner plans for a disc this much (m) larger than the robot: the arc the base
+        /// drives leaves the chord the planner checked by up to `L tan(alpha / 2) / 2`.
+        tracking_margin: f64,
+    },
+}
+
+/// What the navigator does besides the planner's decision.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NavConfig {
+    /// How the robot moves.
+    pub kinematics: Kinematics,
+    /// Within this distance (m) of the goal the robot drives straight onto it when clear.
+    pub goal_tolerance: f64,
+    /// Unicycle: the goal is reached within this distance (m), at a speed it can stop from in
+    /// one period.
+    pub arrive: f64,
+    /// Recover when no move is feasible (`false`: the paper's `Stuck`).
+    pub rotate: bool,
+    /// Angle (rad) of one turn in place.
+    pub recovery_turn: f64,
+    /// Most turns in place in a row.
+    pub recovery_turns: usize,
+    /// Duration (s) of one step (`step / speed`) and the dwell after it: the prediction horizon
+    /// of moving discs.
+    pub horizon: [f64; 2],
+    /// Extra clearance (m) of a scan's obstacles ([`Planner::step_scan`]).
+    pub scan_margin: f64,
+}
+
+impl NavConfig {
+    /// Check every value (finite, positive where it must be).
+    pub fn validate(&self) -> Result<()> {
+        let positive = [
+            ("goal_tolerance", self.goal_tolerance),
+            ("arrive", self.arrive),
+            ("recovery_turn", self.recovery_turn),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::InvalidValue(format!(
+                    "navigator {name} must be finite and > 0, got {v}"
+                )));
+            }
+        }
+        for (name, v) in [
+            ("step time", self.horizon[0]),
+            ("dwell", self.horizon[1]),
+            ("scan_margin", self.scan_margin),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::InvalidValue(format!(
+                    "navigator {name} must be finite and >= 0, got {v}"
+                )));
+            }
+        }
+        match &self.kinematics {
+            Kinematics::Jump { speed } => {
+                if !(speed.is_finite() && *speed > 0.0) {
+                    return Err(Error::InvalidValue(format!(
+                        "robot speed must be finite and > 0, got {speed}"
+                    )));
+                }
+            }
+            Kinematics::Unicycle {
+                limits,
+                track,
+                redecide,
+                tracking_margin,
+            } => {
+                limits.validate()?;
+                track.validate()?;
+                for (name, v) in [
+                    ("redecide", *redecide),
+                    ("tracking_margin", *tracking_margin),
+                ] {
+                    if !(v.is_finite() && v >= 0.0) {
+                        return Err(Error::InvalidValue(format!(
+                            "{name} must be finite and >= 0, got {v}"
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The state of the robot side.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NavStatus {
+    /// Driving to the chosen point.
+    Driving,
+    /// Recovering: a move all round, an evasive move, or a turn in place.
+    Recovering,
+    /// On the goal.
+    Reached,
+    /// No way on (see [`Command::reason`]).
+    Stuck,
+}
+
+impl NavStatus {
+    /// The status as the API spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NavStatus::Driving => "driving",
+            NavStatus::Recovering => "recovering",
+            NavStatus::Reached => "reached",
+            NavStatus::Stuck => "stuck",
+        }
+    }
+}
+
+/// What one tick asks of the base.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Command {
+    /// Forward speed (m/s): the command (unicycle), or the jump's mean speed.
+    pub v: f64,
+    /// Yaw rate (rad/s), likewise.
+    pub w: f64,
+    /// The state after this tick.
+    pub status: NavStatus,
+    /// The point the robot drives to, if any.
+    pub local_goal: Option<[f64; 2]>,
+    /// Jump kinematics: the pose the robot is placed on (`None` with unicycle kinematics).
+    pub pose: Option<Pose2>,
+    /// Set when stuck: what happened and where.
+    pub reason: String,
+    /// Whether the planner decided at this tick (its step is [`Navigator::last_step`]).
+    pub decided: bool,
+    /// Whether the collision guard braked at this tick.
+    pub braked: bool,
+}
+
+impl Command {
+    fn stop(status: NavStatus, reason: String) -> Self {
+        Self {
+            v: 0.0,
+            w: 0.0,
+            status,
+            local_goal: None,
+            pose: None,
+            reason,
+            decided: false,
+            braked: false,
+        }
+    }
+}
+
+/// What the robot knows at a tick.
+#[derive(Debug, Clone, Copy)]
+pub enum View<'a, S> {
+    /// The exact world (the paper's sensing, and the simulator's world sensing).
+    Exact(&'a S),
+    /// A new lidar scan.
+    Scan(LaserScan<'a>),
+    /// Nothing new (between scans): unicycle kinematics keep tracking; jump kinematics need one.
+    Nothing,
+}
+
+/// The robot side of an episode (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Navigator {
+    /// The robot's own radius (the planner's may include the tracking margin).
+    radius: f64,
+    planner: Planner,
+    cfg: NavConfig,
+    goal: [f64; 2],
+    /// The point being driven to (unicycle), or `None`.
+    target: Option<[f64; 2]>,
+    /// The heading being turned to in place (unicycle recovery), or `None`.
+    heading: Option<f64>,
+    turns: usize,
+    recovering: bool,
+    last_decision: f64,
+    last_t: Option<f64>,
+    /// The pose at the last tick (unicycle: a pose jump is detected against it).
+    last_pose: Option<Pose2>,
+    last_step: Option<Step>,
+    recoveries: usize,
+    /// The latest scan's points, for the goal check and the collision guard between scans.
+    cloud: Option<ScanCloud>,
+}
+
+/// Distance (m) the guard's samples along the commanded arc are apart, as a fraction of the
+/// robot radius.
+const GUARD_SPACING: f64 = 0.25;
+/// Clearance (m) the guard keeps beyond the robot radius in the exact world.
+const GUARD_PAD: f64 = 1e-3;
+/// Distance (m) beyond what the base can drive between two ticks that counts as a pose jump.
+pub const POSE_JUMP: f64 = 0.5;
+
+impl Navigator {
+    /// A navigator around `planner`, driving to `goal`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for an invalid configuration or a non-finite goal.
+    pub fn new(mut planner: Planner, cfg: NavConfig, goal: [f64; 2]) -> Result<Self> {
+        cfg.validate()?;
+        if !(goal[0].is_finite() && goal[1].is_finite()) {
+            return Err(Error::InvalidValue(format!(
+                "goal must be finite, got {goal:?}"
+            )));
+        }
+        let radius = planner.sensor().robot_radius;
+        if let Kinematics::Unicycle {
+            tracking_margin, ..
+        } = cfg.kinematics
+        {
+            planner.set_robot_radius(radius + tracking_margin)?;
+        }
+        let planner = planner;
+        Ok(Self {
+            radius,
+            planner,
+            cfg,
+            goal,
+            target: None,
+            heading: None,
+            turns: 0,
+            recovering: false,
+            last_decision: f64::NEG_INFINITY,
+            last_t: None,
+            last_pose: None,
+            last_step: None,
+            recoveries: 0,
+            cloud: None,
+        })
+    }
+
+    /// The planner (for its last decision's candidates, or a new reference path).
+    pub fn planner(&self) -> &Planner {
+        &self.planner
+    }
+
+    /// The planner, to give it a re-planned reference path.
+    pub fn planner_mut(&mut self) -> &mut Planner {
+        &mut self.planner
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &NavConfig {
+        &self.cfg
+    }
+
+    /// The planner's step at the last tick that decided.
+    pub fn last_step(&self) -> Option<Step> {
+        self.last_step
+    }
+
+    /// Recoveries so far (moves all round, evasive moves and turns in place).
+    pub fn recoveries(&self) -> usize {
+        self.recoveries
+    }
+
+    /// Forget the episode (the planner's progress along its path too).
+    pub fn reset(&mut self) {
+        self.planner.reset();
+        self.target = None;
+        self.heading = None;
+        self.turns = 0;
+        self.recovering = false;
+        self.last_decision = f64::NEG_INFINITY;
+        self.last_t = None;
+        self.last_pose = None;
+        self.last_step = None;
+        self.recoveries = 0;
+        self.cloud = None;
+    }
+
+    /// One control tick.
+    ///
+    /// # Arguments
+    /// * `t` - time (s), never decreasing.
+    /// * `pose`, `velocity` - the robot's pose and velocity (odometry).
+    /// * `view` - what the robot knows now ([`View`]).
+    /// * `movers` - moving discs predicted over the step (tracked, or exact in simulation).
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for a non-finite time, pose or velocity, time going backwards,
+    /// or a scan the core rejects (length limits, NaN angles); an internal failure of the
+    /// planner is reported, never turned into a status.
+    pub fn tick<S: Sensed>(
+        &mut self,
+        t: f64,
+        pose: Pose2,
+        velocity: Twist,
+        view: View<'_, S>,
+        movers: &[MovingDisc],
+    ) -> Result<Command> {
+        if !t.is_finite() {
+            return Err(Error::InvalidValue(format!("time must be finite, got {t}")));
+        }
+        if let Some(t0) = self.last_t {
+            if t < t0 {
+                return Err(Error::InvalidValue(format!(
+                    "time went backwards: {t} s after {t0} s"
+                )));
+            }
+        }
+        if !(pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite()) {
+            return Err(Error::InvalidValue(format!(
+                "pose must be finite, got ({}, {}, {})",
+                pose.x, pose.y, pose.theta
+            )));
+        }
+        if !(velocity.v.is_finite() && velocity.w.is_finite()) {
+            return Err(Error::InvalidValue(format!(
+                "velocity must be finite, got ({}, {})",
+                velocity.v, velocity.w
+            )));
+        }
+        let dt = self.last_t.map_or(0.0, |t0| t - t0);
+        self.last_t = Some(t);
+        let jumped = self.last_pose.is_some_and(|q| {
+            let moved = (pose.x - q.x).hypot(pose.y - q.y);
+            match &self.cfg.kinematics {
+                Kinematics::Unicycle { limits, .. } => moved > limits.max_speed * dt + POSE_JUMP,
+                Kinematics::Jump { .. } => false,
+            }
+        });
+        self.last_pose = Some(pose);
+        if jumped {
+            // Localisation jumped (a relocalisation, a wrong odometry frame): what was chosen
+            // from the old pose no longer holds. The safe command, and a new decision next.
+            self.target = None;
+            self.heading = None;
+            self.last_decision = f64::NEG_INFINITY;
+            return Ok(Command {
+                reason: format!(
+                    "the pose jumped to ({:.2}, {:.2}): stopped, deciding anew",
+                    pose.x, pose.y
+                ),
+                ..Command::stop(NavStatus::Driving, String::new())
+            });
+        }
+        if let View::Scan(scan) = view {
+            self.keep_scan(pose, scan)?;
+        }
+        match self.cfg.kinematics.clone() {
+            Kinematics::Jump { speed } => self.tick_jump(pose, view, movers, speed),
+            Kinematics::Unicycle {
+                limits,
+                track,
+                redecide,
+                ..
+            } => self.tick_unicycle(t, pose, velocity, view, movers, &limits, &track, redecide),
+        }
+    }
+
+    fn keep_scan(&mut self, pose: Pose2, scan: LaserScan<'_>) -> Result<()> {
+        let cloud = ScanCloud::from_scan(
+            pose,
+            scan.angle_min,
+            scan.angle_increment,
+            scan.ranges,
+            scan.range_max,
+            2.0 * self.planner.sensor().robot_radius,
+        )?;
+        self.cloud = Some(cloud);
+        Ok(())
+    }
+
+    /// Clearance of the segment `a`-`b` in what the robot knows (the exact world, or the
+    /// latest scan's cloud; infinite when it knows nothing).
+    fn known_clearance<S: Sensed>(&self, view: &View<'_, S>, a: [f64; 2], b: [f64; 2]) -> f64 {
+        match view {
+            View::Exact(w) => w.segment_clearance(a, b),
+            _ => self
+                .cloud
+                .as_ref()
+                .map_or(f64::INFINITY, |c| c.segment_clearance(a, b)),
+        }
+    }
+
+    /// Whether the move onto the goal, taking `duration` s, is clear of what the robot knows,
+    /// moving discs included.
+    fn goal_clear<S: Sensed>(
+        &self,
+        view: &View<'_, S>,
+        pose: Pose2,
+        movers: &[MovingDisc],
+        duration: f64,
+    ) -> bool {
+        let r = self.planner.sensor().robot_radius;
+        let p = [pose.x, pose.y];
+        if self.known_clearance(view, p, self.goal) <= r {
+            return false;
+        }
+        movers.is_empty()
+            || crate::planner::moving_contact_time(p, self.goal, r, movers, duration.max(1e-9), 0.0)
+                .is_infinite()
+    }
+
+    /// One decision with the recovery chain: forward, then (rotate) all round and evasive.
+    fn decide<S: Sensed>(
+        &mut self,
+        pose: Pose2,
+        view: &View<'_, S>,
+        movers: &[MovingDisc],
+    ) -> Result<(Step, bool)> {
+        if let Kinematics::Unicycle {
+            tracking_margin, ..
+        } = self.cfg.kinematics
+        {
+            // The margin gives way to the robot's own clearance (as the scan margin does): a
+            // robot the arc brought within it must still find moves away.
+            let p = [pose.x, pose.y];
+            let here = self.known_clearance(view, p, p);
+            let room = (0.99 * (here - self.radius)).clamp(0.0, tracking_margin);
+            self.planner.set_robot_radius(self.radius + room)?;
+        }
+        let step = self.step_mode(pose, view, movers, ScanMode::Forward)?;
+        let is_apf = matches!(self.planner.method(), Method::Apf(_));
+        if step.status == StepStatus::Moved || !self.cfg.rotate || is_apf {
+            return Ok((step, false));
+        }
+        let modes: &[ScanMode] = if movers.is_empty() {
+            &[ScanMode::AllRound]
+        } else {
+            &[ScanMode::AllRound, ScanMode::Evade]
+        };
+        let mut last = step;
+        for &mode in modes {
+            last = self.step_mode(pose, view, movers, mode)?;
+            if last.status == StepStatus::Moved {
+                return Ok((last, true));
+            }
+        }
+        Ok((last, false))
+    }
+
+    fn step_mode<S: Sensed>(
+        &mut self,
+        pose: Pose2,
+        view: &View<'_, S>,
+        movers: &[MovingDisc],
+        mode: ScanMode,
+    ) -> Result<Step> {
+        let h = self.cfg.horizon;
+        match view {
+            View::Exact(w) => match mode {
+                ScanMode::Forward => self.planner.step_with_movers(*w, pose, movers, h),
+                ScanMode::AllRound => self.planner.step_all_round(*w, pose, movers, h),
+                ScanMode::Evade => self.planner.step_evade(*w, pose, movers, h),
+            },
+            View::Scan(scan) => {
+                self.planner
+                    .step_scan(pose, *scan, self.cfg.scan_margin, movers, h, mode)
+            }
+            View::Nothing => Err(Error::InvalidValue(
+                "a decision needs the exact world or a new scan".into(),
+            )),
+        }
+    }
+
+    fn tick_jump<S: Sensed>(
+        &mut self,
+        pose: Pose2,
+        view: View<'_, S>,
+        movers: &[MovingDisc],
+        speed: f64,
+    ) -> Result<Command> {
+        let p = [pose.x, pose.y];
+        let dg = (self.goal[0] - p[0]).hypot(self.goal[1] - p[1]);
+        if dg == 0.0 {
+            return Ok(Command::stop(NavStatus::Reached, String::new()));
+        }
+        if matches!(view, View::Nothing) {
+            return Err(Error::InvalidValue(
+                "jump kinematics decide at every tick: give the exact world or a scan".into(),
+            ));
+        }
+        let step_time = self.cfg.horizon[0];
+        let jump = |to: Pose2, status: NavStatus, decided: bool| {
+            let s = (to.x - pose.x).hypot(to.y - pose.y);
+            let dt = if s > 0.0 { s / speed } else { step_time };
+            Command {
+                v: s / dt,
+                w: wrap_angle(to.theta - pose.theta) / dt,
+                status,
+                local_goal: Some([to.x, to.y]),
+                pose: Some(to),
+                reason: String::new(),
+                decided,
+                braked: false,
+            }
+        };
+        if dg <= self.cfg.goal_tolerance && self.goal_clear(&view, pose, movers, dg / speed) {
+            let th = (self.goal[1] - p[1]).atan2(self.goal[0] - p[0]);
+            let to = Pose2::new(self.goal[0], self.goal[1], th);
+            return Ok(jump(to, NavStatus::Driving, false));
+        }
+        let (step, recovered) = self.decide(pose, &view, movers)?;
+        self.last_step = Some(step);
+        if step.status == StepStatus::Moved {
+            self.turns = 0;
+            if recovered {
+                self.recoveries += 1;
+            }
+            let status = if recovered {
+                NavStatus::Recovering
+            } else {
+                NavStatus::Driving
+            };
+            return Ok(jump(step.pose, status, true));
+        }
+        if self.cfg.rotate && self.turns < self.cfg.recovery_turns {
+            self.turns += 1;
+            self.recoveries += 1;
+            let to = Pose2::new(
+                pose.x,
+                pose.y,
+                wrap_angle(pose.theta + self.cfg.recovery_turn),
+            );
+            return Ok(jump(to, NavStatus::Recovering, true));
+        }
+        Ok(Command {
+            decided: true,
+            ..Command::stop(NavStatus::Stuck, self.stuck_reason(pose))
+        })
+    }
+
+    fn stuck_reason(&self, pose: Pose2) -> String {
+        let after = if self.turns > 0 {
+            format!(" after {} in-place turns", self.turns)
+        } else {
+            String::new()
+        };
+        format!(
+            "no feasible candidate at ({:.2}, {:.2}), heading {:.2}{after}",
+            pose.x, pose.y, pose.theta
+        )
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn tick_unicycle<S: Sensed>(
+        &mut self,
+        t: f64,
+        pose: Pose2,
+        velocity: Twist,
+        view: View<'_, S>,
+        movers: &[MovingDisc],
+        limits: &UnicycleLimits,
+        track: &TrackConfig,
+        redecide: f64,
+    ) -> Result<Command> {
+        let p = [pose.x, pose.y];
+        let dg = (self.goal[0] - p[0]).hypot(self.goal[1] - p[1]);
+        if dg <= self.cfg.arrive && velocity.v <= limits.max_accel * limits.period + 1e-12 {
+            self.target = None;
+            self.heading = None;
+            return Ok(Command::stop(NavStatus::Reached, String::new()));
+        }
+        let near_target = self
+            .target
+            .is_none_or(|q| (q[0] - p[0]).hypot(q[1] - p[1]) <= redecide);
+        let due = near_target || t - self.last_decision >= 2.0 * self.cfg.horizon[0];
+        let fresh = !matches!(view, View::Nothing);
+        let mut decided = false;
+        if fresh && due {
+            self.last_decision = t;
+            decided = true;
+            let duration = dg / limits.max_speed;
+            if dg <= self.cfg.goal_tolerance && self.goal_clear(&view, pose, movers, duration) {
+                self.target = Some(self.goal);
+                self.heading = None;
+                self.recovering = false;
+            } else {
+                let (step, recovered) = self.decide(pose, &view, movers)?;
+                self.last_step = Some(step);
+                if step.status == StepStatus::Moved {
+                    self.turns = 0;
+                    if recovered {
+                        self.recoveries += 1;
+                    }
+                    self.recovering = recovered;
+                    self.target = Some([step.pose.x, step.pose.y]);
+                    self.heading = None;
+                } else if self.cfg.rotate
+                    && (self.turns < self.cfg.recovery_turns || self.heading.is_some())
+                {
+                    if self.heading.is_none() {
+                        self.turns += 1;
+                        self.recoveries += 1;
+                        self.heading = Some(wrap_angle(pose.theta + self.cfg.recovery_turn));
+                    }
+                    self.recovering = true;
+                    self.target = None;
+                } else {
+                    self.target = None;
+                    self.heading = None;
+                    let c = motion::limit(Twist::ZERO, velocity, limits);
+                    return Ok(Command {
+                        v: c.v,
+                        w: c.w,
+                        decided: true,
+                        ..Command::stop(NavStatus::Stuck, self.stuck_reason(pose))
+                    });
+                }
+            }
+        }
+        let status = if self.recovering {
+            NavStatus::Recovering
+        } else {
+            NavStatus::Driving
+        };
+        let (mut c, local_goal) = if let Some(h) = self.heading {
+            let (c, end) = motion::turn(pose, velocity, h, limits, track)?;
+            if wrap_angle(h - end.theta).abs() < 1e-3 {
+                self.heading = None;
+            }
+            (c, None)
+        } else if let Some(q) = self.target {
+            let stop_in = (q[0] - p[0]).hypot(q[1] - p[1]);
+            let (c, _) = motion::drive(pose, velocity, q, stop_in, limits, track)?;
+            (c, Some(q))
+        } else {
+            (motion::limit(Twist::ZERO, velocity, limits), None)
+        };
+        let braked = !self.arc_clear(&view, pose, c, limits);
+        if braked {
+            // Stop along the circle the base is on (the guard checked the command's circle, not
+            // a sharper one that braking with the same yaw rate would drive).
+            let v = (velocity.v - limits.max_accel * limits.period).max(0.0);
+            let kappa = if velocity.v > 0.0 {
+                velocity.w / velocity.v
+            } else {
+                0.0
+            };
+            c = motion::limit(Twist::new(v, v * kappa), velocity, limits);
+            // Standing, it turns in place towards the point (a disc turning in place sweeps
+            // nothing): once it faces the point the arc is the planner's chord.
+            if c.v == 0.0 {
+                if let Some(q) = local_goal {
+                    let h = (q[1] - p[1]).atan2(q[0] - p[0]);
+                    c = motion::turn(pose, velocity, h, limits, track)?.0;
+                    if c.w == 0.0 {
+                        // Facing the point and still blocked: the next scan decides anew.
+                        self.target = None;
+                    }
+                }
+            }
+        }
+        Ok(Command {
+            v: c.v,
+            w: c.w,
+            status,
+            local_goal,
+            pose: None,
+            reason: String::new(),
+            decided,
+            braked,
+        })
+    }
+
+    /// The collision guard: whether the robot's disc stays clear of what it knows along the arc
+    /// of `c` held for one period and then braked to a stop at the largest deceleration.
+    fn arc_clear<S: Sensed>(
+        &self,
+        view: &View<'_, S>,
+        pose: Pose2,
+        c: Twist,
+        l: &UnicycleLimits,
+    ) -> bool {
+        if c.v <= 0.0 {
+            return true;
+        }
+        let r = self.radius;
+        let reach = c.v * l.period + l.stopping_distance(c.v);
+        let n = ((reach / (GUARD_SPACING * r)).ceil() as usize).clamp(1, 64);
+        let mut prev = [pose.x, pose.y];
+        // The robot starts where it is: a clearance already below r (a graze the loop reports)
+        // must not freeze it; it may move when it comes no closer.
+        // A scan's obstacles stand out of the chords between its rays by up to the scan margin;
+        // the exact world gets a millimetre (a disc at exactly r is a contact).
+        let pad = match view {
+            View::Exact(_) => GUARD_PAD,
+            _ => self.cfg.scan_margin.max(GUARD_PAD),
+        };
+        let need = (r + pad).min(self.known_clearance(view, prev, prev));
+        // The arc of constant curvature w / v over the reach (the yaw rate is held while braking:
+        // the same circle).
+        let kappa = c.w / c.v;
+        for k in 1..=n {
+            let s = reach * k as f64 / n as f64;
+            let q = motion::integrate(pose, Twist::new(1.0, kappa), s);
+            let b = [q.x, q.y];
+            if self.known_clearance(view, prev, b) < need {
+                return false;
+            }
+            prev = b;
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests;

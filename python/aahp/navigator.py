@@ -1,0 +1,332 @@
+"""The robot side of an episode, one call per control tick: :class:`Navigator`.
+
+The same object runs in :func:`aahp.simulate` and on a robot (the ROS 2 node hosts it there).
+Each tick it takes the time, the robot's pose and velocity and, when there is one, a new lidar
+scan, and returns a :class:`Command`: the velocity ``(v, w)``, the status (``"driving"``,
+``"recovering"``, ``"reached"`` or ``"stuck"``), the point it drives to and, when stuck, why.
+
+Inside, in this order: perception (the moving-obstacle tracker fed by the scans), memory and
+re-planning (the cells the scans have seen, and A* on the map plus them when the path is
+blocked), then one tick of the core's navigator (``aahp_core::navigator``: goal checker,
+planner, recovery, controller and collision guard). See ``docs/planners.md``, "Kinematics and
+the navigator".
+
+>>> import math, numpy as np, aahp
+>>> sc = aahp.Scenario(aahp.World(size=(10.0, 10.0)), start=(1.0, 1.0, 0.0), goal=(9.0, 1.0),
+...                    robot_radius=0.3, sensor_range=3.5, step_length=0.5, sensing="scan",
+...                    kinematics="unicycle")
+>>> nav = aahp.Navigator(sc, "aahp")
+>>> scan = aahp.LaserScan(np.full(360, np.inf), angle_min=-math.pi, angle_increment=math.pi / 180,
+...                       range_max=3.5)
+>>> cmd = nav.tick(0.0, pose=(1.0, 1.0, 0.0), velocity=(0.0, 0.0), scan=scan)
+>>> cmd.status, round(cmd.v, 3), cmd.w      # accelerating straight at 1 m/s^2 for 50 ms
+('driving', 0.05, 0.0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from aahp import _aahp
+from aahp.planners import APF, Planner, planner_from_name
+from aahp.replan import Replanner
+from aahp.scenario import MOTION, Scenario
+from aahp.tracking import ScanTracker, wall_images
+
+STATUSES = ("driving", "recovering", "reached", "stuck")
+#: With unicycle kinematics the navigator decides again once the robot is within this fraction
+#: of a step of the point it drives to (or after two steps' time). Deciding at every scan
+#: anchors AAHP's rotation objective to a heading the base has not yet turned from (on a 20 m box
+#: world the robot held its start heading for 14 m: 34.8 m travelled against 26.0 m with
+#: "jump"); half a step gives the decisions of "jump", each from a pose already turned.
+REDECIDE = 0.5
+#: With unicycle kinematics the planner plans for a disc this fraction of the robot radius
+#: larger (giving way to the robot's own clearance): the arc the base drives leaves the chord
+#: the planner checked.
+TRACKING_MARGIN = 0.1
+
+
+@dataclass(frozen=True)
+class LaserScan:
+    """One lidar scan in the ``sensor_msgs/LaserScan`` convention.
+
+    Ray ``i`` points at ``heading + angle_min + i * angle_increment``; a range that is ``inf``,
+    NaN, above ``range_max`` or below ``range_min`` is "no return" (nothing within range).
+
+    ``angle_max`` (optional, as ROS gives it) must agree with the others: the last ray is at
+    ``angle_min + (n - 1) * angle_increment``.
+
+    Raises :class:`aahp.InvalidValueError` for an empty or non-1-D ``ranges``, non-finite
+    angles, a non-positive ``range_max``, a fan of more than a full turn, or an ``angle_max``
+    that disagrees with the number of ranges.
+    """
+
+    ranges: np.ndarray
+    angle_min: float
+    angle_increment: float
+    range_max: float
+    range_min: float = 0.0
+    angle_max: float | None = None
+
+    def __post_init__(self) -> None:
+        try:
+            r = np.array(self.ranges, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise _aahp.InvalidValueError(f"LaserScan.ranges: expected numbers, got {self.ranges!r}") from None
+        if r.ndim != 1 or r.size == 0:
+            raise _aahp.InvalidValueError(f"LaserScan.ranges: expected a non-empty 1-D array, got shape {r.shape}")
+        for name in ("angle_min", "angle_increment", "range_max", "range_min"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
+                raise _aahp.InvalidValueError(f"LaserScan.{name}: must be a finite number, got {v!r}")
+        if self.range_max <= 0 or not 0 <= self.range_min < self.range_max:
+            raise _aahp.InvalidValueError(
+                f"LaserScan: need 0 <= range_min < range_max, got {self.range_min!r}, {self.range_max!r}"
+            )
+        if r.size > 1 and (self.angle_increment == 0 or abs(self.angle_increment) * (r.size - 1) > 2 * math.pi + 1e-9):
+            raise _aahp.InvalidValueError(
+                f"LaserScan: {r.size} rays {self.angle_increment!r} rad apart do not fit in one turn"
+            )
+        if self.angle_max is not None:
+            am = self.angle_max
+            if isinstance(am, bool) or not isinstance(am, (int, float, np.floating, np.integer)) or not math.isfinite(am):
+                raise _aahp.InvalidValueError(f"LaserScan.angle_max: must be a finite number, got {am!r}")
+            last = self.angle_min + (r.size - 1) * self.angle_increment
+            if abs(last - am) > 0.5 * abs(self.angle_increment) + 1e-9:
+                raise _aahp.InvalidValueError(
+                    f"LaserScan: {r.size} ranges from {self.angle_min!r} rad every {self.angle_increment!r} rad "
+                    f"end at {last:.6f} rad, not at angle_max {am!r}: the length disagrees with the angles"
+                )
+            object.__setattr__(self, "angle_max", float(am))
+        # The convention's "no return": inf (NaN, beyond range_max or below range_min).
+        bad = ~np.isfinite(r) | (r >= self.range_max) | (r < self.range_min)
+        r[bad] = np.inf
+        r.setflags(write=False)
+        object.__setattr__(self, "ranges", r)
+        for name in ("angle_min", "angle_increment", "range_max", "range_min"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+
+    @property
+    def fov(self) -> float:
+        """Angle (rad) from the first ray to the last."""
+        return abs(self.angle_increment) * (self.ranges.size - 1)
+
+
+@dataclass(frozen=True)
+class Command:
+    """What one :meth:`Navigator.tick` asks of the base.
+
+    Attributes
+    ----------
+    v, w : float
+        Forward speed (m/s) and yaw rate (rad/s). With ``kinematics="jump"``, the jump's mean
+        velocity over one step.
+    status : str
+        ``"driving"``, ``"recovering"``, ``"reached"`` or ``"stuck"``.
+    local_goal : (x, y) or None
+        The point the robot drives to.
+    reason : str
+        Set when stuck: what happened and where.
+    pose : (x, y, theta) or None
+        ``kinematics="jump"``: the pose the robot is placed on.
+    decided : bool
+        Whether the planner decided at this tick.
+    braked : bool
+        Whether the collision guard braked (unicycle).
+    """
+
+    v: float
+    w: float
+    status: str
+    local_goal: tuple[float, float] | None
+    reason: str = ""
+    pose: tuple[float, float, float] | None = None
+    decided: bool = False
+    braked: bool = False
+    scan_safety: float = float("nan")
+    choice: int = -1
+
+
+def _resolve(planner: str | Planner) -> Planner:
+    if isinstance(planner, Planner):
+        return planner
+    if isinstance(planner, str):
+        return planner_from_name(planner)
+    raise _aahp.UnknownMethodError(f"planner must be a name or a planner object, got {type(planner).__name__}")
+
+
+class Navigator:
+    """The robot side of an episode around one planner.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The robot (radius, lidar, limits, ``kinematics``), the goal, and the map the A*
+        reference path is planned on (map-less: a Scenario whose world has no obstacles).
+    planner : str or Planner
+        As :func:`aahp.simulate`.
+
+    Notes
+    -----
+    :meth:`tick` decides from the scans it is given (``scenario.sensing`` does not matter on a
+    robot); :func:`aahp.simulate` with ``sensing="world"`` gives it the exact world instead.
+    """
+
+    def __init__(self, scenario: Scenario, planner: str | Planner = "aahp") -> None:
+        if not isinstance(scenario, Scenario):
+            raise _aahp.ScenarioError(f"scenario: expected an aahp.Scenario, got {type(scenario).__name__}")
+        sc = scenario
+        self.scenario = sc
+        self.planner = _resolve(planner)
+        self.reference = self.planner.reference_path(sc)
+        self._planner_core = self.planner.build(sc, self.reference)
+        self.is_apf = isinstance(self.planner, APF)
+        self.step_time = sc.step / sc.robot_speed
+        self.period = 1.0 / sc.control_rate
+        unicycle = sc.kinematics == "unicycle"
+        self._core = _aahp.Navigator(
+            self._planner_core,
+            sc.goal,
+            sc.kinematics,
+            sc.robot_speed,
+            (sc.robot_speed, sc.max_yaw_rate, sc.max_accel, sc.max_yaw_accel, self.period),
+            (float(MOTION["rotate_threshold"]), float(MOTION["rotate_gain"])),
+            REDECIDE * sc.step,
+            TRACKING_MARGIN * sc.robot_radius if unicycle else 0.0,
+            sc.tolerance,
+            min(sc.tolerance, 0.25 * sc.robot_radius),
+            (sc.recovery_mode == "rotate", sc.recovery_turn, sc.recovery_turns),
+            (self.step_time, sc.dwell),
+            sc.margin,
+        )
+        predicting = sc.predict in ("auto", "linear")
+        self.tracker = ScanTracker(sc, growth=sc.track_growth) if predicting else None
+        self.replanner = Replanner(sc) if sc.replan == "blocked" and self.reference is not None else None
+        self.current_reference = self.reference
+        self.horizon = self.step_time + sc.dwell
+        self.ticks = 0
+
+    @property
+    def replans(self) -> int:
+        """How often the reference path was re-planned."""
+        return self.replanner.replans if self.replanner is not None else 0
+
+    @property
+    def recoveries(self) -> int:
+        """Recoveries so far (moves all round, evasive moves, turns in place)."""
+        return int(self._core.recoveries)
+
+    def imaged(self, discs: np.ndarray | None) -> np.ndarray | None:
+        """Moving discs plus their mirror images in the mapped walls their course meets
+        (``predict="auto"``)."""
+        if discs is None or not len(discs) or self.scenario.predict != "auto":
+            return discs
+        return wall_images(self.scenario.world, discs, self.horizon)
+
+    def tick(
+        self,
+        t: float,
+        pose: tuple[float, float, float],
+        velocity: tuple[float, float] = (0.0, 0.0),
+        scan: LaserScan | None = None,
+    ) -> Command:
+        """One control tick.
+
+        Parameters
+        ----------
+        t : float
+            Time (s), never decreasing.
+        pose : (x, y, theta)
+            The robot's pose in the map frame.
+        velocity : (v, w)
+            Its velocity (odometry).
+        scan : LaserScan, optional
+            A new scan, or None between scans (unicycle kinematics keep tracking the last
+            choice; jump kinematics need a scan every tick).
+
+        Returns
+        -------
+        Command
+
+        Raises
+        ------
+        InvalidValueError
+            For a non-finite time, pose or velocity, time going backwards, a scan the core
+            rejects, or jump kinematics without a scan.
+        """
+        if scan is not None and not isinstance(scan, LaserScan):
+            raise _aahp.InvalidValueError(f"scan: expected an aahp.LaserScan or None, got {type(scan).__name__}")
+        x, y, th = _pose(pose)
+        v, w = _pair(velocity, "velocity")
+        if scan is None:
+            return self._tick(t, (x, y, th), (v, w))
+        # The tracker and the memory take symmetric fans: a fan that is not centred on the
+        # heading is the centred fan of a robot turned by its offset.
+        n = scan.ranges.size
+        fov = scan.fov
+        ranges = scan.ranges if scan.angle_increment > 0 else scan.ranges[::-1]
+        first = scan.angle_min if scan.angle_increment > 0 else scan.angle_min + scan.angle_increment * (n - 1)
+        turned = (x, y, th + first + 0.5 * fov)
+        discs = self.perceive(t, turned, np.ascontiguousarray(ranges), fov)
+        return self._tick(
+            t, (x, y, th), (v, w), ranges=np.ascontiguousarray(ranges), angle_min=first,
+            angle_increment=abs(scan.angle_increment), range_max=scan.range_max, movers=discs,
+        )
+
+    def perceive(self, t: float, pose: tuple[float, float, float], ranges: np.ndarray, fov: float) -> np.ndarray | None:
+        """Perception and memory for one scan (``pose``: the scan's centre ray along the
+        heading): the tracked moving discs (with wall images), and a re-planned reference path
+        when the current one is blocked by what the scans have seen."""
+        if self.replanner is not None and self.current_reference is not None:
+            seen = self.replanner.observe(pose, ranges, fov, t)
+            if self.replanner.blocked(self.current_reference, pose[:2], seen):
+                new = self.replanner.replan(pose[:2], self.ticks, t)
+                if new is not None:
+                    self._core.set_reference(new)
+                    self.current_reference = new
+        if self.tracker is None:
+            return None
+        return self.imaged(self.tracker.update(pose, ranges, fov, t))
+
+    def observe(self, t: float, pose: tuple[float, float, float], ranges: np.ndarray, fov: float) -> None:
+        """A scan between two decisions (the lidar's rate is higher than the decision rate):
+        the tracker takes it too."""
+        if self.tracker is not None:
+            self.tracker.observe(pose, ranges, fov, t)
+
+    def _tick(self, t: float, pose: tuple[float, float, float], velocity: tuple[float, float], **view: Any) -> Command:
+        self.ticks += 1
+        v, w, status, goal, jump, reason, decided, braked, safety, choice = self._core.tick(t, pose, velocity, **view)
+        return Command(v, w, status, goal, reason, jump, decided, braked, safety, choice)
+
+    def last_decision(self) -> tuple[Any, ...]:
+        """The planner's last decision: candidates, feasibility, objectives, local winners,
+        reference point, global objectives (as ``_aahp.Planner.last_decision``)."""
+        return tuple(self._core.last_decision())
+
+
+def _pose(p: Any) -> tuple[float, float, float]:
+    try:
+        x, y, th = (float(v) for v in p)
+    except (TypeError, ValueError):
+        raise _aahp.InvalidValueError(f"pose: expected (x, y, theta), got {p!r}") from None
+    if not all(math.isfinite(v) for v in (x, y, th)):
+        raise _aahp.InvalidValueError(f"pose: must be finite, got {p!r}")
+    return x, y, th
+
+
+def _pair(p: Any, name: str) -> tuple[float, float]:
+    try:
+        a, b = (float(v) for v in p)
+    except (TypeError, ValueError):
+        raise _aahp.InvalidValueError(f"{name}: expected (v, w), got {p!r}") from None
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise _aahp.InvalidValueError(f"{name}: must be finite, got {p!r}")
+    return a, b
+
+
+__all__ = ["REDECIDE", "STATUSES", "TRACKING_MARGIN", "Command", "LaserScan", "Navigator"]
