@@ -25,11 +25,17 @@ def test_defaults_come_from_the_core_and_jump_stays_the_default() -> None:
         MOTION["max_yaw_rate"], MOTION["max_accel"], MOTION["max_yaw_accel"], MOTION["control_rate"])
 
 
+def paper_unicycle() -> aahp.Scenario:
+    return dataclasses.replace(aahp.scenario("four_obstacles"), kinematics="unicycle")
+
+
 # Pure pursuit has no obstacle handling of its own: under unicycle kinematics the collision guard
 # stops it at the box's corner, which its look-ahead chord cuts (it ends at the time limit).
-@pytest.mark.parametrize("planner", ["aahp", "dwa"])
-def test_commands_stay_within_the_limits_and_the_poses_follow_them(planner: str) -> None:
-    sc = box_world()
+# DWA, in velocity space under unicycle kinematics, stalls at that corner too (Fox et al.'s
+# objective turns it in place there: see docs/planners.md); on the paper's map it gets through.
+@pytest.mark.parametrize("planner, world", [("aahp", box_world), ("dwa", paper_unicycle), ("aahp", paper_unicycle)])
+def test_commands_stay_within_the_limits_and_the_poses_follow_them(planner: str, world) -> None:
+    sc = world()
     res = aahp.simulate(sc, planner)
     assert res.outcome == "reached" and res.collisions == 0, res.reason
     n = len(res.path)

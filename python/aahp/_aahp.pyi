@@ -350,6 +350,7 @@ class Planner:
         w_samples: int | None = None,
         chords_per_period: int | None = None,
         weights: tuple[float, float, float] | None = None,
+        period: float | None = None,
     ) -> Planner:
         """The dynamic window approach; every ``None`` takes the core's default for this sensor
         and ``robot_speed`` (``DwaConfig::scaled``)."""

@@ -456,23 +456,36 @@ class DWA(Planner):
         return self.use_astar
 
     def build(self, scenario: Scenario, reference: np.ndarray | None) -> _aahp.Planner:
+        sc = scenario
+        v_max, w_max, acc_v, acc_w = (_opt_float(v) for v in (self.v_max, self.w_max, self.acc_v, self.acc_w))
+        horizon, period = _opt_float(self.horizon), None
+        if sc.kinematics == "unicycle":
+            # In velocity space under the base's own limits: one window per scan, the limits of
+            # the unicycle, and a horizon long enough to brake from full speed.
+            period = 1.0 / sc.scan_rate
+            v_max = sc.robot_speed if v_max is None else v_max
+            w_max = sc.max_yaw_rate if w_max is None else w_max
+            acc_v = sc.max_accel if acc_v is None else acc_v
+            acc_w = sc.max_yaw_accel if acc_w is None else acc_w
+            horizon = period + v_max / acc_v if horizon is None else horizon
         return _aahp.Planner.dwa(
-            scenario._world_core(),
-            scenario.goal,
-            scenario._sensor(),
-            float(scenario.robot_speed),
+            sc._world_core(),
+            sc.goal,
+            sc._sensor(),
+            float(sc.robot_speed),
             bool(self.use_astar),
             reference,
             _opt_float(self.lookahead) if self.use_astar else None,
-            _opt_float(self.v_max),
-            _opt_float(self.w_max),
-            _opt_float(self.acc_v),
-            _opt_float(self.acc_w),
-            _opt_float(self.horizon),
+            v_max,
+            w_max,
+            acc_v,
+            acc_w,
+            horizon,
             _opt_int(self.v_samples, "DWA v_samples"),
             _opt_int(self.w_samples, "DWA w_samples"),
             _opt_int(self.chords_per_period, "DWA chords_per_period"),
             None if self.weights is None else _triple(self.weights, "DWA weights"),
+            period,
         )
 
 

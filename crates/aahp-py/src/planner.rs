@@ -141,10 +141,10 @@ impl PyPlanner {
     }
 
     /// The dynamic window approach; every `None` takes the core's default for this sensor and
-    /// `robot_speed` (`DwaConfig::scaled`).
+    /// `robot_speed` (`DwaConfig::scaled`); `period` (s) overrides the control period.
     #[staticmethod]
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (world, goal, sensor, robot_speed, use_astar, reference=None, lookahead=None, v_max=None, w_max=None, acc_v=None, acc_w=None, horizon=None, v_samples=None, w_samples=None, chords_per_period=None, weights=None))]
+    #[pyo3(signature = (world, goal, sensor, robot_speed, use_astar, reference=None, lookahead=None, v_max=None, w_max=None, acc_v=None, acc_w=None, horizon=None, v_samples=None, w_samples=None, chords_per_period=None, weights=None, period=None))]
     fn dwa(
         world: &Bound<'_, PyWorld>,
         goal: (f64, f64),
@@ -162,6 +162,7 @@ impl PyPlanner {
         w_samples: Option<usize>,
         chords_per_period: Option<usize>,
         weights: Option<(f64, f64, f64)>,
+        period: Option<f64>,
     ) -> PyResult<Self> {
         let s = self::sensor(sensor.clone())?;
         s.validate().py()?;
@@ -175,7 +176,7 @@ impl PyPlanner {
         let method = Method::Dwa(DwaConfig {
             target: target(use_astar),
             lookahead,
-            period: d.period,
+            period: period.unwrap_or(d.period),
             v_max: v_max.unwrap_or(d.v_max),
             w_max: w_max.unwrap_or(d.w_max),
             acc_v: acc_v.unwrap_or(d.acc_v),

@@ -213,6 +213,8 @@ pub struct Navigator {
     target: Option<[f64; 2]>,
     /// The heading being turned to in place (unicycle recovery), or `None`.
     heading: Option<f64>,
+    /// DWA under unicycle kinematics: the window's chosen velocity, commanded until the next.
+    velocity_command: Option<Twist>,
     turns: usize,
     recovering: bool,
     last_decision: f64,
@@ -260,6 +262,7 @@ impl Navigator {
             goal,
             target: None,
             heading: None,
+            velocity_command: None,
             turns: 0,
             recovering: false,
             last_decision: f64::NEG_INFINITY,
@@ -301,6 +304,7 @@ impl Navigator {
         self.planner.reset();
         self.target = None;
         self.heading = None;
+        self.velocity_command = None;
         self.turns = 0;
         self.recovering = false;
         self.last_decision = f64::NEG_INFINITY;
@@ -598,7 +602,9 @@ impl Navigator {
         let near_target = self
             .target
             .is_none_or(|q| (q[0] - p[0]).hypot(q[1] - p[1]) <= redecide);
-        let due = near_target || t - self.last_decision >= 2.0 * self.cfg.horizon[0];
+        // DWA lives in velocity space: it chooses a new (v, w) at every scan.
+        let dwa = matches!(self.planner.method(), Method::Dwa(_));
+        let due = dwa || near_target || t - self.last_decision >= 2.0 * self.cfg.horizon[0];
         let fresh = !matches!(view, View::Nothing);
         let mut decided = false;
         if fresh && due {
@@ -608,8 +614,13 @@ impl Navigator {
             if dg <= self.cfg.goal_tolerance && self.goal_clear(&view, pose, movers, duration) {
                 self.target = Some(self.goal);
                 self.heading = None;
+                self.velocity_command = None;
                 self.recovering = false;
             } else {
+                if dwa {
+                    self.planner
+                        .set_measured_velocity(pose, velocity.v, velocity.w);
+                }
                 let (step, recovered) = self.decide(pose, &view, movers)?;
                 self.last_step = Some(step);
                 if step.status == StepStatus::Moved {
@@ -620,6 +631,23 @@ impl Navigator {
                     self.recovering = recovered;
                     self.target = Some([step.pose.x, step.pose.y]);
                     self.heading = None;
+                    self.velocity_command = match (dwa, recovered, self.planner.dwa_state()) {
+                        (true, false, Some(d)) => Some(Twist::new(d.velocity[0], d.velocity[1])),
+                        _ => None,
+                    };
+                } else if velocity.v > 0.0 {
+                    // No move from a moving base: brake first (a base cannot turn in place while
+                    // it moves); the recovery chain starts once it stands.
+                    self.target = None;
+                    self.heading = None;
+                    self.recovering = true;
+                    let c = motion::limit(Twist::ZERO, velocity, limits);
+                    return Ok(Command {
+                        v: c.v,
+                        w: c.w,
+                        decided: true,
+                        ..Command::stop(NavStatus::Recovering, String::new())
+                    });
                 } else if self.cfg.rotate
                     && (self.turns < self.cfg.recovery_turns || self.heading.is_some())
                 {
@@ -654,6 +682,9 @@ impl Navigator {
                 self.heading = None;
             }
             (c, None)
+        } else if let (Some(q), Some(want)) = (self.target, self.velocity_command) {
+            // DWA's chosen velocity, held until the next window, within the limits.
+            (motion::limit(want, velocity, limits), Some(q))
         } else if let Some(q) = self.target {
             let stop_in = (q[0] - p[0]).hypot(q[1] - p[1]);
             let (c, _) = motion::drive(pose, velocity, q, stop_in, limits, track)?;

@@ -290,6 +290,13 @@ impl DwaState {
         self.velocity = [0.0, 0.0];
         self.last = None;
     }
+
+    /// The base's measured velocity at `pose` (a unicycle base driven by the window's commands:
+    /// the next window opens round what the base does, not round the last proposal).
+    pub fn set_measured(&mut self, pose: Pose2, v: f64, w: f64) {
+        self.velocity = [v, w];
+        self.last = Some(pose);
+    }
 }
 
 /// Evenly spaced samples of `[lo, hi]`, endpoints included; one when the interval has no width.

@@ -263,6 +263,14 @@ impl Planner {
         self.dwa.reset();
     }
 
+    /// DWA: the base's measured velocity `(v, w)` at `pose`, round which the next window opens
+    /// ([`DwaState::set_measured`]); other methods ignore it.
+    pub fn set_measured_velocity(&mut self, pose: Pose2, v: f64, w: f64) {
+        if matches!(self.method, Method::Dwa(_)) {
+            self.dwa.set_measured(pose, v, w);
+        }
+    }
+
     /// Plan for a disc of radius `r` (m) instead of the sensor's robot radius (a controller
     /// whose path leaves the checked chord plans with a margin: [`crate::navigator`]).
     ///
