@@ -604,7 +604,11 @@ impl Navigator {
             .is_none_or(|q| (q[0] - p[0]).hypot(q[1] - p[1]) <= redecide);
         // DWA lives in velocity space: it chooses a new (v, w) at every scan.
         let dwa = matches!(self.planner.method(), Method::Dwa(_));
-        let due = dwa || near_target || t - self.last_decision >= 2.0 * self.cfg.horizon[0];
+        // Among moving discs it decides at every scan: a walker does not wait for the carrot.
+        let due = dwa
+            || !movers.is_empty()
+            || near_target
+            || t - self.last_decision >= 2.0 * self.cfg.horizon[0];
         let fresh = !matches!(view, View::Nothing);
         let mut decided = false;
         if fresh && due {
