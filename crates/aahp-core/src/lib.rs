@@ -8,7 +8,8 @@
 //!   (Sec. III-A) and batch scoring of many weight vectors against many candidates;
 //! - [`world`]: the robot's world as `parry2d` shapes in one BVH, ray-cast lidar and clearance;
 //! - [`grid`]: occupancy grids, rasterisation with inflation, 8-connected octile A*;
-//! - [`planner`]: the per-step decisions of AHP, AAHP and APF.
+//! - [`planner`]: the per-step decisions of AHP, AAHP and APF;
+//! - [`crowd`]: reactive walkers (ORCA, social force) stepped in time.
 //!
 //! Units are metres and radians everywhere; angles are wrapped to (-pi, pi]. Grid arrays are
 //! indexed `[row, col]`, row-major. Objectives are always in the order (distance, rotation, safety).
@@ -17,6 +18,7 @@
 #![deny(missing_docs)]
 
 pub mod ahp;
+pub mod crowd;
 pub mod error;
 pub mod grid;
 pub mod planner;

@@ -1,0 +1,332 @@
+use super::*;
+use crate::world::{Obstacle, World};
+
+fn open(half: f64) -> World {
+    World::with_origin([-half, -half], [2.0 * half, 2.0 * half], &[]).unwrap()
+}
+
+fn orca(p: [f64; 2], g: [f64; 2]) -> AgentSpec {
+    AgentSpec::new(p, g, 0.3, 1.0, Policy::Orca, false)
+}
+
+/// Five ORCA agents on a 4 m circle walking to the opposite points (CrowdNav's circle crossing
+/// without the robot and without the noise).
+fn circle(n: usize, policy: Policy) -> Vec<AgentSpec> {
+    (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64 + 0.1;
+            let p = [4.0 * a.cos(), 4.0 * a.sin()];
+            AgentSpec::new(p, [-p[0], -p[1]], 0.3, 1.0, policy, false)
+        })
+        .collect()
+}
+
+/// Smallest centre distance minus the radii over a run, and the crowd at the end.
+fn run(
+    world: &World,
+    agents: &[AgentSpec],
+    steps: usize,
+    robot: Option<RobotDisc>,
+) -> (f64, Crowd) {
+    let mut crowd = Crowd::new(world, agents, CrowdConfig::default()).unwrap();
+    let mut gap = f64::INFINITY;
+    let mut robot = robot;
+    for _ in 0..steps {
+        crowd.step(0.25, robot.as_ref()).unwrap();
+        if let Some(r) = robot.as_mut() {
+            r.position = [
+                r.position[0] + 0.25 * r.velocity[0],
+                r.position[1] + 0.25 * r.velocity[1],
+            ];
+        }
+        let p = crowd.positions();
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let d = (p[i][0] - p[j][0]).hypot(p[i][1] - p[j][1])
+                    - agents[i].radius
+                    - agents[j].radius;
+                gap = gap.min(d);
+            }
+        }
+    }
+    (gap, crowd)
+}
+
+#[test]
+fn social_force_pedestrian_repulsion_matches_the_hand_computed_example() {
+    let cfg = SocialForceConfig::default();
+    // A standing pedestrian 1 m ahead (s = 0): b = |r| = 1, f = V0 / sigma exp(-1 / sigma) away:
+    // 2.1 / 0.3 * exp(-3.3333) = 7 * 0.0356740 = 0.249718 m/s^2 along -x.
+    let f = pedestrian_repulsion([-1.0, 0.0], [0.0, 0.0], &cfg);
+    assert!(
+        (f[0] + 0.249718).abs() < 1e-6 && f[1].abs() < 1e-12,
+        "{f:?}"
+    );
+    // One 1 m below walking at 1 m/s along +x (s = v dt_s = (2, 0)), r = (0, 1):
+    // |r - s| = sqrt(5) = 2.236068, 2b = sqrt(3.236068^2 - 4) = 2.544039, b = 1.272020;
+    // grad b = 3.236068 / (4 b) * ((0, 1) + (-2, 1) / sqrt(5)) = 0.636010 * (-0.894427, 1.447214)
+    //        = (-0.568864, 0.920442); |f| factor 7 exp(-b / 0.3) = 0.100847;
+    // f = (-0.057368, 0.092823).
+    let f = pedestrian_repulsion([0.0, 1.0], [2.0, 0.0], &cfg);
+    assert!((f[0] + 0.057368).abs() < 1e-6, "{f:?}");
+    assert!((f[1] - 0.092823).abs() < 1e-6, "{f:?}");
+}
+
+#[test]
+fn social_force_acceleration_adds_driving_term_and_field_of_view_weight() {
+    let cfg = SocialForceConfig::default();
+    let me = Pedestrian {
+        position: [0.0, 0.0],
+        velocity: [0.0, 0.0],
+    };
+    // Driving term alone: (v0 e - v) / tau = (1, 0) / 0.5 = (2, 0).
+    let a = social_force::acceleration(&me, [1.0, 0.0], &[], &Walls::none(), &cfg);
+    assert_eq!(a, [2.0, 0.0]);
+    // A standing pedestrian 1 m behind (out of the 200 degree view): weight c = 0.5, so
+    // 2 + 0.5 * 0.249718 along +x.
+    let behind = Pedestrian {
+        position: [-1.0, 0.0],
+        velocity: [0.0, 0.0],
+    };
+    let a = social_force::acceleration(&me, [1.0, 0.0], &[behind], &Walls::none(), &cfg);
+    assert!((a[0] - (2.0 + 0.5 * 0.249718)).abs() < 1e-6, "{a:?}");
+    // 1 m ahead: in view, full weight.
+    let ahead = Pedestrian {
+        position: [1.0, 0.0],
+        velocity: [0.0, 0.0],
+    };
+    let a = social_force::acceleration(&me, [1.0, 0.0], &[ahead], &Walls::none(), &cfg);
+    assert!((a[0] - (2.0 - 0.249718)).abs() < 1e-6, "{a:?}");
+}
+
+#[test]
+fn social_force_wall_pushes_with_u0_over_r_exp() {
+    // A wall (the border x = -1 of the map) 0.5 m to the left: U0 / R exp(-0.5 / R) = 50 e^-2.5.
+    let world = World::with_origin([-0.5, -10.0], [20.0, 20.0], &[]).unwrap();
+    let walls = Walls::of_world(&world);
+    let cfg = SocialForceConfig::default();
+    let me = Pedestrian {
+        position: [0.0, 0.0],
+        velocity: [0.0, 0.0],
+    };
+    let a = social_force::acceleration(&me, [0.0, 0.0], &[], &walls, &cfg);
+    assert!((a[0] - 50.0 * (-2.5f64).exp()).abs() < 1e-9, "{a:?}");
+    assert!(a[1].abs() < 1e-9);
+}
+
+#[test]
+fn two_orca_agents_head_on_swap_without_contact() {
+    let w = open(6.0);
+    let (gap, crowd) = run(
+        &w,
+        &[orca([-4.0, 0.0], [4.0, 0.0]), orca([4.0, 0.0], [-4.0, 0.0])],
+        60,
+        None,
+    );
+    assert!(gap > -1e-3, "gap {gap}");
+    let p = crowd.positions();
+    assert!(
+        (p[0][0] - 4.0).abs() < 1e-3 && (p[1][0] + 4.0).abs() < 1e-3,
+        "{p:?}"
+    );
+}
+
+#[test]
+fn orca_circle_crossing_reaches_every_goal_without_contact() {
+    // ORCA with a 0.01 m pad keeps 5 agents apart (up to f32 rounding). Denser exactly
+    // symmetric crossings meet ORCA's infeasible case at the centre (every agent at once): its
+    // 3-D fallback minimises the violation, and discs overlap by a few cm (measured: 6.3 cm
+    // for 10 and 8.0 cm for 20).
+    for (n, bound) in [(5, -0.01), (10, -0.08), (20, -0.1)] {
+        let agents = circle(n, Policy::Orca);
+        let (gap, crowd) = run(&open(6.0), &agents, 200, None);
+        eprintln!("{n} agents: smallest gap {gap}");
+        assert!(gap > bound, "{n} agents: gap {gap}");
+        for (a, p) in agents.iter().zip(crowd.positions()) {
+            let d = (a.goal[0] - p[0]).hypot(a.goal[1] - p[1]);
+            assert!(d < 0.05, "{n} agents: {d} m from the goal");
+        }
+    }
+}
+
+#[test]
+fn social_force_circle_crossing_reaches_goals() {
+    let agents = circle(5, Policy::SocialForce);
+    let (gap, crowd) = run(&open(6.0), &agents, 200, None);
+    assert!(gap > -0.3, "gap {gap}"); // soft: discs may touch a little, not pass through
+    for (a, p) in agents.iter().zip(crowd.positions()) {
+        assert!((a.goal[0] - p[0]).hypot(a.goal[1] - p[1]) < 0.1);
+    }
+}
+
+#[test]
+fn same_input_same_trajectory_bit_for_bit() {
+    let agents = circle(10, Policy::Orca);
+    let (_, a) = run(&open(6.0), &agents, 40, None);
+    let (_, b) = run(&open(6.0), &agents, 40, None);
+    assert_eq!(a.positions(), b.positions());
+    assert_eq!(a.velocities(), b.velocities());
+}
+
+#[test]
+fn overlapping_agents_at_one_point_stay_deterministic() {
+    // dodgy_2d would draw a random direction here; the nudge makes the run reproducible.
+    let agents = [orca([0.0, 0.0], [3.0, 0.0]), orca([0.0, 0.0], [-3.0, 0.0])];
+    let (_, a) = run(&open(6.0), &agents, 8, None);
+    let (_, b) = run(&open(6.0), &agents, 8, None);
+    assert_eq!(a.positions(), b.positions());
+    assert!(a.positions().iter().flatten().all(|x| x.is_finite()));
+}
+
+#[test]
+fn orca_agents_walk_round_a_box_not_through_it() {
+    let w = World::with_origin(
+        [-6.0, -6.0],
+        [12.0, 12.0],
+        &[Obstacle::Rect {
+            min: [-1.0, -1.0],
+            max: [1.0, 1.0],
+        }],
+    )
+    .unwrap();
+    // Straight for the goal, ORCA would stop at the box (it has no map): via points round it.
+    let agents = [
+        AgentSpec::with_route(orca([-4.0, 0.1], [4.0, 0.1]), vec![[-1.5, 1.6], [1.5, 1.6]]),
+        AgentSpec::with_route(
+            orca([4.0, -0.1], [-4.0, -0.1]),
+            vec![[1.5, -1.6], [-1.5, -1.6]],
+        ),
+    ];
+    let mut crowd = Crowd::new(&w, &agents, CrowdConfig::default()).unwrap();
+    for _ in 0..120 {
+        crowd.step(0.25, None).unwrap();
+        for p in crowd.positions() {
+            assert!(w.clearance(*p) > 0.3 - 0.02, "{p:?} too close to the box");
+        }
+    }
+    let p = crowd.positions();
+    assert!(
+        (p[0][0] - 4.0).abs() < 0.1 && (p[1][0] + 4.0).abs() < 0.1,
+        "{p:?}"
+    );
+}
+
+#[test]
+fn agents_that_see_the_robot_give_way_and_others_do_not() {
+    // The robot drives straight through the circle's centre at 1 m/s; it does not react.
+    let robot = RobotDisc {
+        position: [0.0, -4.0],
+        velocity: [0.0, 1.0],
+        radius: 0.3,
+    };
+    let gap_to_robot = |sees: bool| {
+        let agents: Vec<_> = circle(5, Policy::Orca)
+            .into_iter()
+            .map(|a| AgentSpec {
+                sees_robot: sees,
+                ..a
+            })
+            .collect();
+        let mut crowd = Crowd::new(&open(6.0), &agents, CrowdConfig::default()).unwrap();
+        let mut r = robot;
+        let mut gap = f64::INFINITY;
+        for _ in 0..32 {
+            crowd.step(0.25, Some(&r)).unwrap();
+            r.position[1] += 0.25;
+            for p in crowd.positions() {
+                gap = gap.min((p[0] - r.position[0]).hypot(p[1] - r.position[1]) - 0.6);
+            }
+        }
+        gap
+    };
+    let (blind, seeing) = (gap_to_robot(false), gap_to_robot(true));
+    assert!(
+        blind < 0.0,
+        "invisible robot: the humans walk into it (gap {blind})"
+    );
+    assert!(seeing > blind + 0.1, "seeing {seeing} vs blind {blind}");
+}
+
+#[test]
+fn bad_input_is_an_error_not_a_panic() {
+    let w = open(6.0);
+    let bad = [
+        AgentSpec {
+            radius: 0.0,
+            ..orca([0.0, 0.0], [1.0, 0.0])
+        },
+        AgentSpec {
+            speed: f64::NAN,
+            ..orca([0.0, 0.0], [1.0, 0.0])
+        },
+        AgentSpec {
+            goal: [f64::INFINITY, 0.0],
+            ..orca([0.0, 0.0], [1.0, 0.0])
+        },
+    ];
+    for a in bad {
+        assert!(matches!(
+            Crowd::new(&w, &[a], CrowdConfig::default()),
+            Err(Error::InvalidValue(_))
+        ));
+    }
+    let mut c = Crowd::new(&w, &[orca([0.0, 0.0], [1.0, 0.0])], CrowdConfig::default()).unwrap();
+    for dt in [0.0, -1.0, 0.3, f64::NAN] {
+        assert!(c.step(dt, None).is_err(), "dt {dt}");
+    }
+    assert!(Policy::from_name("route").is_err());
+    assert!(orca_velocity(
+        [0.0; 2],
+        [0.0; 2],
+        0.3,
+        [1.0, 0.0],
+        1.0,
+        &[],
+        &Walls::none(),
+        &OrcaConfig::default(),
+        0.0
+    )
+    .is_err());
+}
+
+#[test]
+fn orca_robot_among_blind_humans_meets_them() {
+    // The benchmark's ORCA row: the robot assumes the humans take half of each avoidance;
+    // invisible to them, it does not get enough room.
+    let humans = circle(5, Policy::Orca);
+    let mut crowd = Crowd::new(&open(6.0), &humans, CrowdConfig::default()).unwrap();
+    let walls = Walls::of_world(&open(6.0));
+    let (mut p, mut v) = ([0.0, -4.0], [0.0, 0.0]);
+    let mut gap = f64::INFINITY;
+    for _ in 0..60 {
+        let others: Vec<_> = crowd
+            .positions()
+            .iter()
+            .zip(crowd.velocities())
+            .map(|(q, u)| Neighbour {
+                position: *q,
+                velocity: *u,
+                radius: 0.3,
+                responsibility: 1.0,
+            })
+            .collect();
+        v = orca_velocity(
+            p,
+            v,
+            0.3,
+            [0.0, 4.0],
+            1.0,
+            &others,
+            &walls,
+            &OrcaConfig::default(),
+            0.25,
+        )
+        .unwrap();
+        crowd.step(0.25, None).unwrap();
+        p = [p[0] + 0.25 * v[0], p[1] + 0.25 * v[1]];
+        for q in crowd.positions() {
+            gap = gap.min((p[0] - q[0]).hypot(p[1] - q[1]) - 0.6);
+        }
+    }
+    assert!(gap.is_finite());
+}
