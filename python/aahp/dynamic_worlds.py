@@ -312,6 +312,8 @@ def scenario_to_toml(sc: Scenario) -> str:
         lines += ["", "[[movers]]", f"name = {_fmt(m.name)}", f"{k} = {_fmt(v)}",
                   f"waypoints = {_fmt([list(p) for p in m.waypoints])}", f"speed = {_fmt(m.speed)}",
                   f"mode = {_fmt(m.mode)}", f"offset = {_fmt(m.offset)}"]
+        if m.reactive:
+            lines += [f"policy = {_fmt(m.policy)}", f"goal = {_fmt(list(m.goal))}", f"sees_robot = {_fmt(m.sees_robot)}"]
     if sc.paper:
         lines += ["", "[paper]"] + [f"{_fmt(k)} = {_fmt(list(v) if v else [])}" for k, v in sc.paper.items()]
     return "\n".join(lines) + "\n"

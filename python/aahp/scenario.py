@@ -144,6 +144,9 @@ class Scenario:
         (default: ``step_length``); "reached" always means the robot stands on the goal.
     max_steps : int, optional
         Step limit (default: 20 times the straight-line distance over ``step_length``, at least 200).
+    time_limit : float, optional
+        Simulated seconds after which the episode ends as ``max_steps`` (a timeout; CrowdNav's
+        25 s); default: none, only the step limit.
     astar_resolution : float, optional
         Cell size (m) of the A* grid. Default: ``min(0.5, robot_radius / 2)``, never finer than
         the map's own cells (occupancy-grid worlds): 0.5 m for the paper's 1 m robot, 0.1 m for a
@@ -203,6 +206,7 @@ class Scenario:
     stop_on_collision: bool = True
     goal_tolerance: float | None = None
     max_steps: int | None = None
+    time_limit: float | None = None
     astar_resolution: float | None = None  # a float after construction (derived from robot_radius)
     astar_margin: float | None = None  # likewise
     astar_shortcut: bool = _A["shortcut"]
@@ -242,7 +246,7 @@ class Scenario:
         _non_negative("dwell", self.dwell)
         _positive("scan_rate", self.scan_rate)
         _non_negative("track_growth", self.track_growth)
-        for name in ("goal_tolerance", "loop_cell", "step_length", "lidar_fov"):
+        for name in ("goal_tolerance", "loop_cell", "step_length", "lidar_fov", "time_limit"):
             if getattr(self, name) is not None:
                 _positive(name, getattr(self, name))
         for name in ("n_candidates", "n_rays", "loop_visits", "recovery_turns"):
@@ -569,6 +573,7 @@ _SECTIONS: dict[str, dict[str, str]] = {
     "simulation": {
         "goal_tolerance": "goal_tolerance",
         "max_steps": "max_steps",
+        "time_limit": "time_limit",
         "loop_cell": "loop_cell",
         "loop_visits": "loop_visits",
         "traffic_loops": "traffic_loops",

@@ -20,6 +20,7 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 
 from aahp import _aahp
+from aahp.crowd import CrowdStepper, crowd_metrics
 from aahp.planners import APF, Planner, planner_from_name
 from aahp.replan import Replanner
 from aahp.tracking import ScanTracker, exact_discs, wall_images
@@ -110,6 +111,17 @@ class Result:
         How often the A* reference path was re-planned (``replan="blocked"``).
     recoveries : int
         In-place turns of the ``rotate`` recovery.
+    times : ndarray (N+1,)
+        Simulated time (s) of each pose of ``path``.
+    discomfort : float
+        Fraction of the episode's time with a mover's disc within 0.2 m of the robot's disc
+        (CrowdNav's discomfort distance; 0 without movers).
+    min_separation : float
+        Smallest gap (m) between the robot's disc and any mover's (its bounding disc) over the
+        episode; negative at an overlap, ``inf`` without movers.
+    mover_paths : list of ndarray (K, 3)
+        Every mover's motion during the episode, rows (time, x, y) between which it moves
+        linearly (a reactive mover's simulated track; a route mover's knots).
     """
 
     method: str
@@ -130,11 +142,20 @@ class Result:
     time: float = 0.0
     replans: int = 0
     recoveries: int = 0
+    times: np.ndarray = field(default_factory=lambda: np.zeros(1))
+    discomfort: float = 0.0
+    min_separation: float = float("inf")
+    mover_paths: list[np.ndarray] = field(default_factory=list)
 
     @property
     def success(self) -> bool:
         """Whether the robot reached the goal."""
         return self.outcome == "reached"
+
+    @property
+    def timeout(self) -> bool:
+        """Whether the episode ran out of steps or time (``outcome == "max_steps"``)."""
+        return self.outcome == "max_steps"
 
 
 def _wrap(a: float) -> float:
@@ -161,9 +182,10 @@ class _Checker:
     world (the map, the unknown obstacles, the movers in space and time). It shares nothing with
     the planners but the world's exact geometry."""
 
-    def __init__(self, scenario: Scenario, scene: Any) -> None:
+    def __init__(self, scenario: Scenario, scene: Any, movers: Sequence[Any]) -> None:
         self.sc = scenario
         self.scene = scene
+        self.movers = movers
         self.r = scenario.robot_radius
         self.min_clearance = math.inf
 
@@ -180,7 +202,7 @@ class _Checker:
         self.min_clearance = min(self.min_clearance, max(c - self.r, 0.0))
         if c <= self.r:
             what = f"an obstacle (clearance {c:.3f} m <= r {self.r:.3f} m) moving from {_fmt(*a)} to {_fmt(*b)}"
-        for m in self.sc.movers:
+        for m in self.movers:
             hit, d = m.contact(a, b, self.r, t0, t1)
             self.min_clearance = min(self.min_clearance, max(d - self.r, 0.0))
             if hit and not what:
@@ -252,7 +274,9 @@ def simulate(
     cell = sc.loop_cell or sc.step
     dt = sc.step / sc.robot_speed
     scene = _scene(sc)
-    check = _Checker(sc, scene)
+    crowd = CrowdStepper(sc)  # the reactive movers, stepped with the robot's moves
+    movers = crowd.movers
+    check = _Checker(sc, scene, movers)
     goal_blocked = scene is not None and float(scene.clearance(gx, gy)) <= sc.robot_radius and not sc.movers
     lidar_fov, lidar_rays = sc.lidar
     scan_only = sc.sensing == "scan"
@@ -265,7 +289,7 @@ def simulate(
     horizon = dt + sc.dwell
     rotate = sc.recovery_mode == "rotate"
     traffic_waits = bool(sc.movers) and not sc.traffic_loops
-    mover_radii = [(m, m.bounding_radius) for m in sc.movers] if traffic_waits else []
+    mover_radii = [(m, m.bounding_radius) for m in movers] if traffic_waits else []
 
     def imaged(discs: np.ndarray | None) -> np.ndarray | None:
         # Movers turn at walls: "auto" adds each disc's mirror image in the wall its course meets.
@@ -273,7 +297,7 @@ def simulate(
             return discs
         return wall_images(sc.world, discs, horizon)
     x, y, th = sc.start
-    xs, ys, ths = [x], [y], [th]
+    xs, ys, ths, ts = [x], [y], [th], [0.0]
     safeties: list[float] = []
     visits: dict[tuple[int, int], int] = {}
     last_cell: tuple[int, int] | None = None
@@ -288,7 +312,7 @@ def simulate(
 
     def movers_at(t: float) -> None:
         if scene is not None and sc.movers:
-            scene.set_moving([m.shape_at(t)._flat() for m in sc.movers])
+            scene.set_moving([m.shape_at(t)._flat() for m in movers])
 
     def lidar(pose: tuple[float, float, float]) -> np.ndarray:
         return sensor.scan(pose, lidar_fov, lidar_rays, sc.sensor_range)
@@ -306,6 +330,7 @@ def simulate(
         xs.append(x)
         ys.append(y)
         ths.append(th)
+        ts.append(sim_t)
 
     t1 = time.perf_counter()
     steps = 0
@@ -317,6 +342,7 @@ def simulate(
                 break
             # Within tolerance: drive straight onto the goal when that move is clear.
             t_end = sim_t + dg / sc.robot_speed
+            crowd.advance((x, y), (gx, gy), sim_t, t_end, sc.robot_radius)
             hit = check.move((x, y), (gx, gy), sim_t, t_end)
             if not hit:
                 th = math.atan2(gy - y, gx - x)
@@ -332,6 +358,10 @@ def simulate(
         if steps >= limit:
             outcome = "max_steps"
             reason = f"step limit {limit} reached at {_fmt(x, y)}, {dg:.2f} m from the goal"
+            break
+        if sc.time_limit is not None and sim_t >= sc.time_limit - 1e-9:
+            outcome = "max_steps"
+            reason = f"time limit {sc.time_limit:g} s reached at {_fmt(x, y)}, {dg:.2f} m from the goal"
             break
         movers_at(sim_t)
         ranges = lidar((x, y, th)) if (scan_only or replanner) else None
@@ -349,7 +379,7 @@ def simulate(
                 x, y, th, ranges, -0.5 * lidar_fov, inc, sc.sensor_range, sc.margin, discs, (dt, sc.dwell)
             )
         else:
-            discs = imaged(exact_discs(sc, sim_t, dt)) if exact_movers else None
+            discs = imaged(exact_discs(sc, sim_t, dt, movers)) if exact_movers else None
             status, nx, ny, nth, safety, choice = core.step(x, y, th, scene, discs, (dt, sc.dwell))
         if record and not is_apf:
             decisions.append(_decision(core, (x, y, th), choice))
@@ -375,6 +405,7 @@ def simulate(
                 # Turn in place (a turn takes one step's time; movers keep moving).
                 turns += 1
                 recoveries += 1
+                crowd.advance((x, y), (x, y), sim_t, sim_t + dt, sc.robot_radius)
                 hit = check.move((x, y), (x, y), sim_t, sim_t + dt)
                 between(x, y, x, y, _wrap(th + sc.recovery_turn), sim_t)
                 sim_t += dt
@@ -391,6 +422,7 @@ def simulate(
             reason = f"no feasible candidate at {_fmt(x, y)}, heading {th:.2f}{after}"
             break
         turns = 0
+        crowd.advance((x, y), (nx, ny), sim_t, sim_t + dt, sc.robot_radius)
         hit = check.move((x, y), (nx, ny), sim_t, sim_t + dt)
         between(x, y, nx, ny, nth, sim_t)
         safeties.append(safety)
@@ -420,6 +452,9 @@ def simulate(
 
     path = np.column_stack([xs, ys])
     headings = np.asarray(ths)
+    times = np.asarray(ts)
+    mover_paths = crowd.paths(sim_t) if movers else []
+    discomfort, separation = crowd_metrics(path, times, mover_paths, [m.bounding_radius for m in movers], sc.robot_radius)
     seg = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
     dth = [abs(_wrap(b - a)) for a, b in zip(ths[:-1], ths[1:])]
     return Result(
@@ -441,6 +476,10 @@ def simulate(
         time=sim_t,
         replans=replanner.replans if replanner is not None else 0,
         recoveries=recoveries,
+        times=times,
+        discomfort=discomfort,
+        min_separation=separation,
+        mover_paths=mover_paths,
     )
 
 

@@ -49,10 +49,12 @@ def unexplained_hits(
     return idx, pts
 
 
-def exact_discs(scenario: Any, t: float, dt: float) -> np.ndarray:
-    """The scenario's movers as discs moving over ``[t, t + dt]`` (world sensing)."""
+def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None) -> np.ndarray:
+    """The scenario's movers (or ``movers``, the episode's: reactive ones as their simulated
+    tracks, which continue at their current velocity past the present) as discs moving over
+    ``[t, t + dt]`` (world sensing)."""
     out = []
-    for m in scenario.movers:
+    for m in scenario.movers if movers is None else movers:
         c0, c1 = m.center_at(t), m.center_at(t + dt)
         v = ((c1[0] - c0[0]) / dt, (c1[1] - c0[1]) / dt) if dt > 0 else (0.0, 0.0)
         out.append((c0[0], c0[1], v[0], v[1], m.bounding_radius))

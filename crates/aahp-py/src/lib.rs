@@ -6,6 +6,7 @@
 use pyo3::prelude::*;
 
 mod ahp;
+mod crowd;
 mod errors;
 mod grid;
 mod planner;
@@ -21,5 +22,6 @@ fn _aahp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     grid::register(m)?;
     planner::register(m)?;
     scene::register(m)?;
+    crowd::register(m)?;
     Ok(())
 }
