@@ -31,7 +31,8 @@ from aahp.local import LocalPlanner
 from aahp.sweep import SweepError, read_sweep, sweep
 from aahp.random_maps import random_scenario, random_scenarios
 from aahp import dynamic_worlds  # registers the changing-world kinds of random_scenarios
-from aahp.planners import AAHP, AHP, APF, DWA, Costs, Planner, PurePursuit
+from aahp import crowd_worlds  # registers the crowd kinds (circle_crossing, square_crossing, crowd_rooms)
+from aahp.planners import AAHP, AHP, APF, DWA, ORCA, Costs, Planner, PurePursuit
 from aahp.scenario import Scenario, load_scenario, scenario
 from aahp.sim import OUTCOMES, PAPER_METHODS, Decision, Result, compare, simulate
 
@@ -44,6 +45,8 @@ __all__ = [
     "Costs",
     "DWA",
     "Decision",
+    "ORCA",
+    "crowd_worlds",
     "LocalPlanner",
     "Mover",
     "SweepError",

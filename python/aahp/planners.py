@@ -518,6 +518,61 @@ class PurePursuit(Planner):
         )
 
 
+class _OrcaCore:
+    """The decision core of :class:`ORCA`: the loop's ``step`` interface over the core's
+    ``OrcaRobot`` (one velocity per step, held for the step)."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        self.robot = _aahp.OrcaRobot(scenario._world_core(), float(scenario.robot_radius), float(scenario.robot_speed))
+        self.goal = (float(scenario.goal[0]), float(scenario.goal[1]))
+        self.velocity = (0.0, 0.0)
+
+    def step(self, x: float, y: float, th: float, scene: Any, discs: np.ndarray | None,
+             horizon: tuple[float, float]) -> tuple[str, float, float, float, float, int]:
+        dt = float(horizon[0])
+        others = np.zeros((0, 5)) if discs is None else np.ascontiguousarray(np.asarray(discs, dtype=np.float64)[:, :5])
+        vx, vy = self.robot.velocity((x, y), self.velocity, self.goal, others, dt)
+        self.velocity = (vx, vy)
+        nth = math.atan2(vy, vx) if math.hypot(vx, vy) > 1e-9 else th
+        return "moved", x + vx * dt, y + vy * dt, nth, float("nan"), -1
+
+    def step_scan(self, *args: Any) -> tuple[str, float, float, float, float, int]:
+        raise _aahp.InvalidValueError("ORCA needs the movers' positions and velocities: use sensing='world'")
+
+    def step_recovery(self, *args: Any) -> tuple[str, float, float, float, float, int]:
+        raise _aahp.InvalidValueError("ORCA never reports stuck")  # pragma: no cover
+
+    def set_reference(self, path: Any) -> None:  # pragma: no cover - ORCA follows no path
+        pass
+
+
+@dataclass
+class ORCA(Planner):
+    """ORCA (van den Berg, Guy, Lin and Manocha 2011) as the robot's policy, the baseline row of
+    the CrowdNav benchmark (Chen et al. 2019): each step the robot takes the velocity ORCA gives
+    it towards the goal among the movers it knows (world sensing: their positions and current
+    velocities; the core's ``crowd::orca_velocity``, CrowdNav's parameters) and the map's walls,
+    holds it for the step, and moves (holonomically) to where it leads. ORCA assumes every other
+    agent takes half of each avoidance: humans who do not see the robot leave it too little room,
+    as in the paper's ORCA row. It has no map planning (it may stop at a wall between it and
+    the goal) and needs ``sensing="world"``.
+
+    Examples
+    --------
+    >>> import aahp
+    >>> w = aahp.World(size=(10.0, 10.0))
+    >>> sc = aahp.Scenario(w, (1, 5, 0), (9, 5), robot_radius=0.3, step_length=0.25, sensor_range=4.0)
+    >>> res = aahp.simulate(sc, "orca")
+    >>> res.outcome, round(res.time, 2)
+    ('reached', 8.0)
+    """
+
+    name: str = "ORCA"
+
+    def build(self, scenario: Scenario, reference: np.ndarray | None) -> Any:
+        return _OrcaCore(scenario)
+
+
 def paper_planners() -> dict[str, Planner]:
     """The planner behind each row of the paper's Tables 1-3 (``A* Path`` excluded), by row name.
 
@@ -537,15 +592,17 @@ def paper_planners() -> dict[str, Planner]:
 
 def baseline_planners() -> dict[str, Planner]:
     """The baselines beyond the paper's rows, by name: DWA following the A* path, pure pursuit of
-    the A* path, and AHP with the paper's ``W_obj1`` on AAHP's A* target.
+    the A* path, AHP with the paper's ``W_obj1`` on AAHP's A* target, and ORCA (the crowd
+    benchmark's baseline).
 
     >>> list(baseline_planners())
-    ['DWA', 'Pure pursuit', 'AHP with W_obj1 on A*']
+    ['DWA', 'Pure pursuit', 'AHP with W_obj1 on A*', 'ORCA']
     """
     return {
         "DWA": DWA(name="DWA"),
         "Pure pursuit": PurePursuit(name="Pure pursuit"),
         "AHP with W_obj1 on A*": AHP(weights=W_OBJ1, use_astar=True, name="AHP with W_obj1 on A*"),
+        "ORCA": ORCA(name="ORCA"),
     }
 
 
@@ -559,6 +616,7 @@ SHORTCUTS = {
     "dwa": "DWA",
     "pure-pursuit": "Pure pursuit",
     "ahp-astar": "AHP with W_obj1 on A*",
+    "orca": "ORCA",
 }
 
 
@@ -586,6 +644,7 @@ __all__ = [
     "AHP",
     "APF",
     "DWA",
+    "ORCA",
     "SHORTCUTS",
     "Costs",
     "Planner",
