@@ -11,8 +11,10 @@ is (the scene, the scan, the tracker), its swept contact with the robot (exact: 
 knots) and, past the recorded time, where it will be at its current velocity (what world
 sensing predicts; a reactive mover's future is not known).
 
-An agent that ``sees_robot`` avoids the robot as a disc moving at the velocity of the robot's
-current move (the robot does not react inside the crowd's model).
+An agent that ``sees_robot`` avoids the robot as a disc at the robot's current velocity: at the
+start of a move, the velocity of the move before (every agent decides from the state at the
+start of a step, as CrowdNav updates robot and humans simultaneously); within a move that spans
+several sub-steps, the move's. The robot does not react inside the crowd's model.
 
 >>> import aahp
 >>> w = aahp.World(size=(12.0, 12.0))
@@ -122,7 +124,8 @@ class CrowdStepper:
         self.movers: list[Any] = [next(it) if m.reactive else m for m in scenario.movers]
         self.t = 0.0
         self._core = None
-        self._undo: tuple[float, Any, list[int], list[tuple[float, float]]] | None = None
+        self._robot_v = (0.0, 0.0)  # the robot's velocity at the crowd's time
+        self._undo: tuple[float, Any, list[int], list[tuple[float, float]], tuple[float, float]] | None = None
         if self.tracks:
             specs = [
                 (t.centers[0][0], t.centers[0][1], *t.mover.goal, t.radius, t.mover.speed, t.mover.policy,  # type: ignore[misc]
@@ -142,11 +145,12 @@ class CrowdStepper:
         if t0 < self.t - 1e-9:
             if self._undo is None or abs(self._undo[0] - t0) > 1e-9:
                 raise _aahp.InvalidValueError(f"crowd: cannot go back from {self.t} s to {t0} s")
-            self.t, core, lengths, vels = self._undo
+            self.t, core, lengths, vels, self._robot_v = self._undo
             for tr, n, v in zip(self.tracks, lengths, vels):
                 tr._truncate(n, v)
             self._core = core
-        self._undo = (self.t, core.copy(), [len(tr.times) for tr in self.tracks], [tr.velocity for tr in self.tracks])
+        self._undo = (self.t, core.copy(), [len(tr.times) for tr in self.tracks], [tr.velocity for tr in self.tracks],
+                      self._robot_v)
         ax, ay, bx, by = float(a[0]), float(a[1]), float(b[0]), float(b[1])
         dt = t1 - t0
         v = ((bx - ax) / dt, (by - ay) / dt)
@@ -154,12 +158,14 @@ class CrowdStepper:
         h = dt / n
         for k in range(n):
             u = k / n
-            core.step(h, (ax + u * (bx - ax), ay + u * (by - ay), v[0], v[1], float(radius)))
+            seen = self._robot_v if k == 0 else v
+            core.step(h, (ax + u * (bx - ax), ay + u * (by - ay), seen[0], seen[1], float(radius)))
             t = t0 + (k + 1) * h if k + 1 < n else t1
             pos, vel = core.positions(), core.velocities()
             for i, tr in enumerate(self.tracks):
                 tr._record(t, (float(pos[i, 0]), float(pos[i, 1])), (float(vel[i, 0]), float(vel[i, 1])))
         self.t = t1
+        self._robot_v = v
 
     def paths(self, t_end: float) -> list[np.ndarray]:
         """Every mover's track over ``[0, t_end]``, ``(K, 3)`` (time, x, y) each: a reactive

@@ -15,8 +15,9 @@ The robot's scenario fields follow the benchmark (``docs/crowds.md`` lists them)
 counts the goal reached within the robot's radius; here the robot then drives onto it), a 6 m,
 360-ray lidar (``sensor_range``; the benchmark's robot knows every human exactly, which is
 ``sensing="world"``, the default), humans invisible to the robot's motion model
-(``sees_robot=False``) unless asked. The map is a 16 m x 16 m open square about the origin (the
-benchmark has no walls; its border is 4 m beyond the farthest start).
+(``sees_robot=False``) unless asked. The map is a 30 m x 30 m open square about the origin (the
+benchmark has no walls; its border is beyond ORCA's 5 s obstacle horizon at 1 m/s from every
+start and goal).
 
 ``random_scenarios("crowd_rooms", n, seed)``: problem ``seed`` of ``"rosmaps"`` (its map, start,
 goal and robot) with ``n_humans`` ORCA humans (0.25-0.3 m discs, 0.5-1.0 m/s) walking between
@@ -52,8 +53,9 @@ ROBOT_SPEED = 1.0
 TIME_STEP = 0.25
 TIME_LIMIT = 25.0
 DISCOMFORT_DIST = 0.2
-#: Half the side of the open map (m).
-HALF_MAP = 8.0
+#: Half the side of the open map (m): ORCA slows an agent that heads for a wall within its 5 s
+#: obstacle horizon, so the border stays beyond that (the benchmark has no walls).
+HALF_MAP = 15.0
 #: Numbers of humans the benchmark's crowd sizes use.
 CROWD_SIZES = (5, 10, 20)
 

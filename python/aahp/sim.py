@@ -276,7 +276,12 @@ def simulate(
     scene = _scene(sc)
     crowd = CrowdStepper(sc)  # the reactive movers, stepped with the robot's moves
     movers = crowd.movers
-    check = _Checker(sc, scene, movers)
+    # The loop's scene holds the movers where they stand at the start of the step, and the
+    # checker's static test sees them there too (for route movers, as it always has). Reactive
+    # movers step into space the robot left, and out of space it enters: the checker gets a
+    # scene without them and meets them in space and time only.
+    check_scene = scene if not crowd.tracks else _scene(sc)
+    check = _Checker(sc, check_scene, movers)
     goal_blocked = scene is not None and float(scene.clearance(gx, gy)) <= sc.robot_radius and not sc.movers
     lidar_fov, lidar_rays = sc.lidar
     scan_only = sc.sensing == "scan"
@@ -313,6 +318,8 @@ def simulate(
     def movers_at(t: float) -> None:
         if scene is not None and sc.movers:
             scene.set_moving([m.shape_at(t)._flat() for m in movers])
+            if check_scene is not scene:
+                check_scene.set_moving([m.shape_at(t)._flat() for m in sc.movers if not m.reactive])
 
     def lidar(pose: tuple[float, float, float]) -> np.ndarray:
         return sensor.scan(pose, lidar_fov, lidar_rays, sc.sensor_range)

@@ -92,10 +92,19 @@ COLUMNS: dict[str, str] = {
     "collisions": "int64",
     "min_clearance": "float64",  # m, from the robot's disc
     "time": "float64",  # s, simulated
+    "collision": "bool",  # outcome == "collision"
+    "timeout": "bool",  # outcome == "max_steps" (the step limit or the scenario's time_limit)
+    "time_to_goal": "float64",  # s: time when the goal was reached, NaN otherwise
+    "discomfort": "float64",  # fraction of time with a mover within 0.2 m of the robot's disc
+    "min_separation": "float64",  # m: smallest gap robot disc - mover disc (inf without movers)
     "replans": "int64",
     "time_per_step": "float64",  # s, wall clock
     "planning_time": "float64",  # s, wall clock
 }
+
+#: Columns added with the crowd metrics, and their value in parts written before them.
+_CROWD_COLUMNS: dict[str, Any] = {"collision": False, "timeout": False, "time_to_goal": math.nan,
+                                  "discomfort": math.nan, "min_separation": math.nan}
 
 _MARKER = "_aahp_sweep.json"
 _FORMAT = {"format": "aahp.sweep", "version": 1}
@@ -343,6 +352,11 @@ def _metrics(res: Result) -> dict[str, Any]:
         "collisions": int(res.collisions),
         "min_clearance": float(res.min_clearance),
         "time": float(res.time),
+        "collision": res.outcome == "collision",
+        "timeout": res.timeout,
+        "time_to_goal": float(res.time) if res.success else math.nan,
+        "discomfort": float(res.discomfort),
+        "min_separation": float(res.min_separation),
         "replans": int(res.replans),
         "time_per_step": float(res.time_per_step),
         "planning_time": float(res.planning_time),
@@ -361,6 +375,11 @@ def _error(reason: str) -> dict[str, Any]:
         "collisions": 0,
         "min_clearance": math.nan,
         "time": math.nan,
+        "collision": False,
+        "timeout": False,
+        "time_to_goal": math.nan,
+        "discomfort": math.nan,
+        "min_separation": math.nan,
         "replans": 0,
         "time_per_step": math.nan,
         "planning_time": math.nan,
@@ -446,10 +465,14 @@ class _Store:
                 t = pq.read_table(f)
             except Exception as e:  # pyarrow raises ArrowInvalid, OSError, ...
                 raise SweepError(f"{f}: not a readable Parquet part ({e}); nothing was changed") from None
-            missing = [c for c in COLUMNS if c not in t.column_names]
+            missing = [c for c in COLUMNS if c not in t.column_names and c not in _CROWD_COLUMNS]
             if missing:
                 raise SweepError(f"{f}: not written by aahp.sweep (no column(s) {', '.join(missing)}); nothing was changed")
-            frames.append(t.to_pandas())
+            part = t.to_pandas()
+            for c, v in _CROWD_COLUMNS.items():  # parts written before the crowd metrics existed
+                if c not in part.columns:
+                    part[c] = part["outcome"] == {"collision": "collision", "timeout": "max_steps"}[c] if c in ("collision", "timeout") else v
+            frames.append(part)
         if not frames:
             return _frame([], [])
         df = pd.concat(frames, ignore_index=True)

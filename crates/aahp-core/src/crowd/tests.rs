@@ -1,6 +1,8 @@
 use super::*;
 use crate::world::{Obstacle, World};
 
+/// An open square map `[-half, half]^2`. ORCA slows an agent within `obstacle_time_horizon`
+/// (5 s) at its speed of the border, so the benchmark-like tests keep the border far.
 fn open(half: f64) -> World {
     World::with_origin([-half, -half], [2.0 * half, 2.0 * half], &[]).unwrap()
 }
@@ -9,12 +11,13 @@ fn orca(p: [f64; 2], g: [f64; 2]) -> AgentSpec {
     AgentSpec::new(p, g, 0.3, 1.0, Policy::Orca, false)
 }
 
-/// Five ORCA agents on a 4 m circle walking to the opposite points (CrowdNav's circle crossing
-/// without the robot and without the noise).
+/// `n` agents on a 4 m circle walking to the opposite points (CrowdNav's circle crossing
+/// without the robot, with a small fixed noise: ORCA, as RVO2, deadlocks exactly symmetric
+/// crossings, and CrowdNav's starts are noisy).
 fn circle(n: usize, policy: Policy) -> Vec<AgentSpec> {
     (0..n)
         .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / n as f64 + 0.1;
+            let a = std::f64::consts::TAU * k as f64 / n as f64 + 0.1 + 0.05 * ((k * 7 % 5) as f64);
             let p = [4.0 * a.cos(), 4.0 * a.sin()];
             AgentSpec::new(p, [-p[0], -p[1]], 0.3, 1.0, policy, false)
         })
@@ -116,10 +119,11 @@ fn social_force_wall_pushes_with_u0_over_r_exp() {
 
 #[test]
 fn two_orca_agents_head_on_swap_without_contact() {
-    let w = open(6.0);
+    let w = open(12.0);
     let (gap, crowd) = run(
         &w,
-        &[orca([-4.0, 0.0], [4.0, 0.0]), orca([4.0, 0.0], [-4.0, 0.0])],
+        // 5 cm off one line: exactly head-on, ORCA's two agents brake to a standstill.
+        &[orca([-4.0, 0.05], [4.0, 0.05]), orca([4.0, 0.0], [-4.0, 0.0])],
         60,
         None,
     );
@@ -139,7 +143,7 @@ fn orca_circle_crossing_reaches_every_goal_without_contact() {
     // for 10 and 8.0 cm for 20).
     for (n, bound) in [(5, -0.01), (10, -0.08), (20, -0.1)] {
         let agents = circle(n, Policy::Orca);
-        let (gap, crowd) = run(&open(6.0), &agents, 200, None);
+        let (gap, crowd) = run(&open(12.0), &agents, 200, None);
         eprintln!("{n} agents: smallest gap {gap}");
         assert!(gap > bound, "{n} agents: gap {gap}");
         for (a, p) in agents.iter().zip(crowd.positions()) {
@@ -152,7 +156,7 @@ fn orca_circle_crossing_reaches_every_goal_without_contact() {
 #[test]
 fn social_force_circle_crossing_reaches_goals() {
     let agents = circle(5, Policy::SocialForce);
-    let (gap, crowd) = run(&open(6.0), &agents, 200, None);
+    let (gap, crowd) = run(&open(12.0), &agents, 200, None);
     assert!(gap > -0.3, "gap {gap}"); // soft: discs may touch a little, not pass through
     for (a, p) in agents.iter().zip(crowd.positions()) {
         assert!((a.goal[0] - p[0]).hypot(a.goal[1] - p[1]) < 0.1);
@@ -162,8 +166,8 @@ fn social_force_circle_crossing_reaches_goals() {
 #[test]
 fn same_input_same_trajectory_bit_for_bit() {
     let agents = circle(10, Policy::Orca);
-    let (_, a) = run(&open(6.0), &agents, 40, None);
-    let (_, b) = run(&open(6.0), &agents, 40, None);
+    let (_, a) = run(&open(12.0), &agents, 40, None);
+    let (_, b) = run(&open(12.0), &agents, 40, None);
     assert_eq!(a.positions(), b.positions());
     assert_eq!(a.velocities(), b.velocities());
 }
@@ -172,8 +176,8 @@ fn same_input_same_trajectory_bit_for_bit() {
 fn overlapping_agents_at_one_point_stay_deterministic() {
     // dodgy_2d would draw a random direction here; the nudge makes the run reproducible.
     let agents = [orca([0.0, 0.0], [3.0, 0.0]), orca([0.0, 0.0], [-3.0, 0.0])];
-    let (_, a) = run(&open(6.0), &agents, 8, None);
-    let (_, b) = run(&open(6.0), &agents, 8, None);
+    let (_, a) = run(&open(12.0), &agents, 8, None);
+    let (_, b) = run(&open(12.0), &agents, 8, None);
     assert_eq!(a.positions(), b.positions());
     assert!(a.positions().iter().flatten().all(|x| x.is_finite()));
 }
@@ -227,7 +231,7 @@ fn agents_that_see_the_robot_give_way_and_others_do_not() {
                 ..a
             })
             .collect();
-        let mut crowd = Crowd::new(&open(6.0), &agents, CrowdConfig::default()).unwrap();
+        let mut crowd = Crowd::new(&open(12.0), &agents, CrowdConfig::default()).unwrap();
         let mut r = robot;
         let mut gap = f64::INFINITY;
         for _ in 0..32 {
@@ -249,7 +253,7 @@ fn agents_that_see_the_robot_give_way_and_others_do_not() {
 
 #[test]
 fn bad_input_is_an_error_not_a_panic() {
-    let w = open(6.0);
+    let w = open(12.0);
     let bad = [
         AgentSpec {
             radius: 0.0,
@@ -294,8 +298,8 @@ fn orca_robot_among_blind_humans_meets_them() {
     // The benchmark's ORCA row: the robot assumes the humans take half of each avoidance;
     // invisible to them, it does not get enough room.
     let humans = circle(5, Policy::Orca);
-    let mut crowd = Crowd::new(&open(6.0), &humans, CrowdConfig::default()).unwrap();
-    let walls = Walls::of_world(&open(6.0));
+    let mut crowd = Crowd::new(&open(12.0), &humans, CrowdConfig::default()).unwrap();
+    let walls = Walls::of_world(&open(12.0));
     let (mut p, mut v) = ([0.0, -4.0], [0.0, 0.0]);
     let mut gap = f64::INFINITY;
     for _ in 0..60 {
@@ -329,4 +333,15 @@ fn orca_robot_among_blind_humans_meets_them() {
         }
     }
     assert!(gap.is_finite());
+}
+
+
+#[test]
+fn zz_debug_circle() {
+    let agents = circle(5, Policy::Orca);
+    let mut crowd = Crowd::new(&open(12.0), &agents, CrowdConfig::default()).unwrap();
+    for k in 0..200 {
+        crowd.step(0.25, None).unwrap();
+        if k % 20 == 0 { eprintln!("{k} {:?}", crowd.positions()); }
+    }
 }
