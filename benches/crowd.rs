@@ -59,7 +59,13 @@ fn bench(c: &mut Criterion) {
         ("circle_crossing", "orca", 10, Policy::Orca, false),
         ("circle_crossing", "orca", 20, Policy::Orca, false),
         ("circle_crossing", "orca_sees_robot", 20, Policy::Orca, true),
-        ("circle_crossing", "social_force", 20, Policy::SocialForce, false),
+        (
+            "circle_crossing",
+            "social_force",
+            20,
+            Policy::SocialForce,
+            false,
+        ),
     ];
     for (scene, policy, n, p, sees) in cases {
         let crowd = advanced(&world, &humans(n, p, sees, 7), 2.5);
@@ -81,13 +87,28 @@ fn bench(c: &mut Criterion) {
             let a = std::f64::consts::TAU * k as f64 / 20.0;
             let r = if k % 2 == 0 { 1.6 } else { 0.9 };
             let p = [r * a.cos(), r * a.sin()];
-            AgentSpec::new(p, [-4.0 * a.cos(), -4.0 * a.sin()], 0.3, 1.0, Policy::Orca, false)
+            AgentSpec::new(
+                p,
+                [-4.0 * a.cos(), -4.0 * a.sin()],
+                0.3,
+                1.0,
+                Policy::Orca,
+                false,
+            )
         })
         .collect();
     let jam = advanced(&world, &packed, 0.5);
-    g.bench_with_input(BenchmarkId::new("crowd_jam/orca", "humans20"), &jam, |b, crowd| {
-        b.iter_batched_ref(|| crowd.clone(), |c| c.step(0.25, None), BatchSize::SmallInput)
-    });
+    g.bench_with_input(
+        BenchmarkId::new("crowd_jam/orca", "humans20"),
+        &jam,
+        |b, crowd| {
+            b.iter_batched_ref(
+                || crowd.clone(),
+                |c| c.step(0.25, None),
+                BatchSize::SmallInput,
+            )
+        },
+    );
     g.finish();
 }
 

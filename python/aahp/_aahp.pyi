@@ -173,6 +173,44 @@ class Scene:
         """Smallest clearance along one segment."""
     def __len__(self) -> int: ...
 
+#: ``(x, y, goal_x, goal_y, radius, speed, policy, sees_robot, via points)`` of one crowd agent.
+_AgentSpec = tuple[float, float, float, float, float, float, str, bool, list[tuple[float, float]]]
+
+@final
+class Crowd:
+    """Reactive walkers (ORCA or social force) among a world's walls, stepped in time
+    (``aahp-core``'s ``crowd::Crowd``)."""
+
+    def __new__(cls, world: WorldCore, agents: list[_AgentSpec], time_step: float = 0.25) -> Crowd: ...
+    def step(self, dt: float, robot: tuple[float, float, float, float, float] | None = None) -> None:
+        """Advance by ``dt`` s (in ``(0, time_step]``); ``robot`` = ``(x, y, vx, vy, radius)``
+        during the step, seen by the agents with ``sees_robot``."""
+    def positions(self) -> npt.NDArray[np.float64]:
+        """The agents' centres, ``(n, 2)``."""
+    def velocities(self) -> npt.NDArray[np.float64]:
+        """The agents' velocities over the last step, ``(n, 2)``."""
+    @property
+    def time(self) -> float:
+        """Simulated time (s)."""
+    def copy(self) -> Crowd:
+        """An independent copy."""
+    def __len__(self) -> int: ...
+
+@final
+class OrcaRobot:
+    """ORCA as the robot's policy (``aahp-core``'s ``crowd::orca_velocity``)."""
+
+    def __new__(cls, world: WorldCore, radius: float, speed: float) -> OrcaRobot: ...
+    def velocity(
+        self,
+        position: tuple[float, float],
+        velocity: tuple[float, float],
+        goal: tuple[float, float],
+        others: npt.NDArray[np.float64],
+        dt: float,
+    ) -> tuple[float, float]:
+        """The velocity for the next ``dt`` s among ``others`` ``(k, 5)``: x, y, vx, vy, radius."""
+
 def moving_contact(
     a: tuple[float, float],
     b: tuple[float, float],

@@ -127,11 +127,12 @@ class CrowdStepper:
         self._robot_v = (0.0, 0.0)  # the robot's velocity at the crowd's time
         self._undo: tuple[float, Any, list[int], list[tuple[float, float]], tuple[float, float]] | None = None
         if self.tracks:
-            specs = [
-                (t.centers[0][0], t.centers[0][1], *t.mover.goal, t.radius, t.mover.speed, t.mover.policy,  # type: ignore[misc]
-                 t.mover.sees_robot, list(t.mover.waypoints))
-                for t in self.tracks
-            ]
+            specs = []
+            for t in self.tracks:
+                m = t.mover
+                assert m.goal is not None
+                specs.append((t.centers[0][0], t.centers[0][1], m.goal[0], m.goal[1], t.radius, m.speed, m.policy,
+                              m.sees_robot, [(float(x), float(y)) for x, y in m.waypoints]))
             self._core = _aahp.Crowd(scenario._world_core(), specs, self.time_step)
 
     def advance(self, a: Sequence[float], b: Sequence[float], t0: float, t1: float, radius: float) -> None:

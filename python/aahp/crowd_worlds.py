@@ -14,8 +14,9 @@ The robot's scenario fields follow the benchmark (``docs/crowds.md`` lists them)
 ``time_limit`` 25 s (a timeout is the ``max_steps`` outcome), ``goal_tolerance`` 0.3 m (CrowdNav
 counts the goal reached within the robot's radius; here the robot then drives onto it), a 6 m,
 360-ray lidar (``sensor_range``; the benchmark's robot knows every human exactly, which is
-``sensing="world"``, the default), humans invisible to the robot's motion model
-(``sees_robot=False``) unless asked. The map is a 30 m x 30 m open square about the origin (the
+``sensing="world"``, the default), 145 candidates all round (``fov`` 2 pi), predicted human
+discs growing at 0.2 m/s (``track_growth``; chosen on development seeds 0-99), the humans blind
+to the robot (``sees_robot=False``, the benchmark's "invisible" setting) unless asked. The map is a 30 m x 30 m open square about the origin (the
 benchmark has no walls; its border is beyond ORCA's 5 s obstacle horizon at 1 m/s from every
 start and goal).
 
@@ -85,6 +86,12 @@ def _benchmark_scenario(kind: str, seed: int, humans: list[tuple[float, float, f
     world = World(size=(2 * HALF_MAP, 2 * HALF_MAP), origin=(-HALF_MAP, -HALF_MAP))
     seen = "visible" if sees_robot else "invisible"
     kw: dict[str, Any] = dict(
+        # The robot's settings for crowds, chosen on development seeds 0-99 (docs/crowds.md):
+        # candidates all round (it may step aside or back), and predicted human discs growing
+        # at 0.2 m/s (a human's velocity changes as it gives way to others).
+        fov=2 * math.pi,
+        n_candidates=145,
+        track_growth=0.2,
         robot_speed=ROBOT_SPEED,
         time_limit=TIME_LIMIT,
         goal_tolerance=ROBOT_RADIUS,
@@ -217,7 +224,8 @@ def crowd_rooms(seed: int, n_humans: int = 5, policy: str = "orca", sees_robot: 
             if any(math.dist(a, (m.shape.cx, m.shape.cy)) < 0.8 for m in movers if isinstance(m.shape, Circle)):  # pragma: no branch
                 continue
             try:
-                route = np.asarray(Scenario(world, (*a, 0.0), tuple(b), robot_radius=0.3).reference_path().path)
+                route = np.asarray(Scenario(world, (float(a[0]), float(a[1]), 0.0), (float(b[0]), float(b[1])),
+                                            robot_radius=0.3).reference_path().path)
             except _aahp.AahpError:
                 continue
             via = [(float(x), float(y)) for x, y in route[1:-1]]
@@ -238,4 +246,17 @@ register_kind("circle_crossing", lambda seed, **kw: circle_crossing(seed, **kw),
 register_kind("square_crossing", lambda seed, **kw: square_crossing(seed, **kw), replace=True)
 register_kind("crowd_rooms", lambda seed, **kw: crowd_rooms(seed, **kw), replace=True)
 
-__all__ = ["CROWD_SIZES", "circle_crossing", "crowd_rooms", "square_crossing"]
+def crowd_planner() -> Any:
+    """AAHP with the global stage's weights chosen for crowds on development seeds 0-99
+    (``docs/crowds.md``): (0.9, 0.05, 0.05) for (distance to goal, rotation, scan safety); the
+    default's equal thirds let the robot flee the crowd into open space and time out.
+
+    >>> crowd_planner().global_weights
+    (0.9, 0.05, 0.05)
+    """
+    from aahp.planners import AAHP
+
+    return AAHP(global_weights=(0.9, 0.05, 0.05), name="AAHP (crowd weights)")
+
+
+__all__ = ["CROWD_SIZES", "circle_crossing", "crowd_planner", "crowd_rooms", "square_crossing"]

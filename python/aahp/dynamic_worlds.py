@@ -225,7 +225,7 @@ def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None
             if (np.asarray(world.clearance(np.array([a, b]))) < 0.4).any():
                 continue
             try:
-                route = Scenario(world, (*a, 0.0), tuple(b), robot_radius=0.3).reference_path().path
+                route = Scenario(world, (float(a[0]), float(a[1]), 0.0), (float(b[0]), float(b[1])), robot_radius=0.3).reference_path().path
             except _aahp.AahpError:
                 continue
             wps = [(float(x), float(y)) for x, y in np.asarray(route)[1:]]

@@ -53,12 +53,17 @@ def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None) -> np.nd
     """The scenario's movers (or ``movers``, the episode's: reactive ones as their simulated
     tracks, which continue at their current velocity past the present) as discs moving over
     ``[t, t + dt]`` (world sensing)."""
+    ms = list(scenario.movers if movers is None else movers)
+    # A reactive mover may change course (it gives way to others): its disc grows at
+    # ``track_growth`` m/s over the prediction, as a tracked one's; a route is known exactly.
+    reactive = [not hasattr(m, "mode") for m in ms]
     out = []
-    for m in scenario.movers if movers is None else movers:
+    for m, r in zip(ms, reactive):
         c0, c1 = m.center_at(t), m.center_at(t + dt)
         v = ((c1[0] - c0[0]) / dt, (c1[1] - c0[1]) / dt) if dt > 0 else (0.0, 0.0)
-        out.append((c0[0], c0[1], v[0], v[1], m.bounding_radius))
-    return np.asarray(out, dtype=np.float64).reshape(-1, 5)
+        row = (c0[0], c0[1], v[0], v[1], m.bounding_radius)
+        out.append((*row, float(scenario.track_growth) if r else 0.0) if any(reactive) else row)
+    return np.asarray(out, dtype=np.float64).reshape(-1, 6 if any(reactive) else 5)
 
 
 @dataclass

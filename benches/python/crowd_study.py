@@ -1,0 +1,115 @@
+"""The crowd-navigation study of ``docs/crowds.md``: CrowdNav's circle and square crossing
+(Chen et al. 2019), humans visible or not, 5, 10 and 20 ORCA humans, six robot policies.
+
+Held-out seeds only: 10000-10499 for the target cell (circle crossing, invisible, 5 humans: 500
+episodes, CrowdNav's test size), 10000-10099 for every other cell. The settings were chosen on
+development seeds 0-99 (circle crossing, invisible, 5 humans), which this script never runs.
+
+Policies: AAHP with the crowd weights (``aahp.crowd_worlds.crowd_planner``) with world and scan
+sensing; the fixed-weight ablation (AHP with W_obj1 on AAHP's A* target, ``"ahp-astar"``, as in
+``docs/dynamic.md``) with world sensing; DWA, ORCA and pure pursuit with world sensing; the
+default AAHP (equal global weights) in the target cell only.
+
+Prints Markdown tables (success, collision, timeout with Wilson 95% intervals, mean time to
+goal over the successes, mean discomfort, mean min separation) and writes them to ``--out``.
+
+Usage::
+
+    python benches/python/crowd_study.py [--quick] [--out crowd_study.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import time
+
+import numpy as np
+
+import aahp
+from aahp.claims import wilson
+from aahp.crowd_worlds import circle_crossing, crowd_planner, square_crossing
+
+TARGET = range(10000, 10500)
+SECONDARY = range(10000, 10100)
+
+POLICIES = {
+    "AAHP, world": ("crowd", "world"),
+    "AAHP, scan": ("crowd", "scan"),
+    "fixed-weight ablation, world": ("ahp-astar", "world"),
+    "DWA, world": ("dwa", "world"),
+    "ORCA, world": ("orca", "world"),
+    "pure pursuit, world": ("pure-pursuit", "world"),
+}
+
+
+def _episode(args: tuple[str, int, int, bool, str, str]) -> tuple[str, float, float, float]:
+    kind, seed, n, visible, planner, sensing = args
+    make = circle_crossing if kind == "circle" else square_crossing
+    sc = make(seed, n_humans=n, sees_robot=visible, sensing=sensing)
+    p = crowd_planner() if planner == "crowd" else planner
+    r = aahp.simulate(sc, p)
+    return r.outcome, r.time, r.discomfort, r.min_separation
+
+
+def _cells(res: list[tuple[str, float, float, float]]) -> str:
+    n = len(res)
+    ok = [r for r in res if r[0] == "reached"]
+    out = []
+    for k in (sum(r[0] == "reached" for r in res), sum(r[0] == "collision" for r in res),
+              sum(r[0] not in ("reached", "collision") for r in res)):
+        lo, hi = wilson(k, n)
+        out.append(f"{k / n:.3f} ({lo:.3f}-{hi:.3f})")
+    t = np.mean([r[1] for r in ok]) if ok else float("nan")
+    sep = np.mean([max(r[3], 0.0) for r in res if np.isfinite(r[3])])
+    out += [f"{t:.2f}", f"{np.mean([r[2] for r in res]):.3f}", f"{sep:.2f}"]
+    return " | ".join(out)
+
+
+HEADER = ("| policy | episodes | success | collision | timeout | time to goal (s) | discomfort | min separation (m) |\n"
+          "|---|---|---|---|---|---|---|---|")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--quick", action="store_true", help="20 episodes per cell (a smoke run)")
+    ap.add_argument("--out", default=None, help="also write the tables to this Markdown file")
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args()
+    target = range(10000, 10020) if args.quick else TARGET
+    secondary = range(10000, 10020) if args.quick else SECONDARY
+    lines: list[str] = []
+
+    def emit(s: str) -> None:
+        print(s, flush=True)
+        lines.append(s)
+
+    t0 = time.time()
+    with cf.ProcessPoolExecutor(args.workers) as ex:
+        emit("### Target cell: circle crossing, humans invisible, 5 humans "
+             f"(held-out seeds {target.start}-{target.stop - 1})\n")
+        emit(HEADER)
+        policies = {**POLICIES, "AAHP default weights, world": ("aahp", "world")}
+        for name, (planner, sensing) in policies.items():
+            res = list(ex.map(_episode, [("circle", s, 5, False, planner, sensing) for s in target], chunksize=8))
+            emit(f"| {name} | {len(res)} | {_cells(res)} |")
+        for kind in ("circle", "square"):
+            for visible in (False, True):
+                for n in (5, 10, 20):
+                    if (kind, visible, n) == ("circle", False, 5):
+                        continue
+                    seen = "visible" if visible else "invisible"
+                    emit(f"\n### {kind} crossing, humans {seen}, {n} humans "
+                         f"(held-out seeds {secondary.start}-{secondary.stop - 1})\n")
+                    emit(HEADER)
+                    for name, (planner, sensing) in POLICIES.items():
+                        res = list(ex.map(_episode, [(kind, s, n, visible, planner, sensing) for s in secondary], chunksize=8))
+                        emit(f"| {name} | {len(res)} | {_cells(res)} |")
+    emit(f"\n({time.time() - t0:.0f} s wall clock, {args.workers} worker processes)")
+    if args.out:
+        with open(args.out, "w") as f:
+            f.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
