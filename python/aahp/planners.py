@@ -560,7 +560,7 @@ class ORCA(Planner):
     Examples
     --------
     >>> import aahp
-    >>> w = aahp.World(size=(10.0, 10.0))
+    >>> w = aahp.World(size=(30.0, 10.0))  # ORCA slows for a wall it heads for within 5 s
     >>> sc = aahp.Scenario(w, (1, 5, 0), (9, 5), robot_radius=0.3, step_length=0.25, sensor_range=4.0)
     >>> res = aahp.simulate(sc, "orca")
     >>> res.outcome, round(res.time, 2)

@@ -18,9 +18,11 @@ fn rows(a: &[[f64; 2]]) -> Vec<f64> {
 }
 
 fn array2<'py>(py: Python<'py>, a: &[[f64; 2]]) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    Ok(numpy::ndarray::Array2::from_shape_vec((a.len(), 2), rows(a))
-        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?
-        .into_pyarray(py))
+    Ok(
+        numpy::ndarray::Array2::from_shape_vec((a.len(), 2), rows(a))
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?
+            .into_pyarray(py),
+    )
 }
 
 /// A crowd of ORCA or social-force agents among a world's walls (`aahp._aahp.Crowd`).

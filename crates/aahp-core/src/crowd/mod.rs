@@ -17,8 +17,9 @@
 //! ```
 //! use aahp_core::crowd::{AgentSpec, Crowd, CrowdConfig, Policy};
 //! use aahp_core::world::World;
-//! let world = World::with_origin([-6.0, -6.0], [12.0, 12.0], &[]).unwrap();
-//! let a = AgentSpec::new([-4.0, 0.0], [4.0, 0.0], 0.3, 1.0, Policy::Orca, false);
+//! let world = World::with_origin([-12.0, -12.0], [24.0, 24.0], &[]).unwrap();
+//! // 5 cm off one line (exactly head-on, two ORCA agents brake to a standstill, as in RVO2).
+//! let a = AgentSpec::new([-4.0, 0.05], [4.0, 0.05], 0.3, 1.0, Policy::Orca, false);
 //! let b = AgentSpec::new([4.0, 0.0], [-4.0, 0.0], 0.3, 1.0, Policy::Orca, false);
 //! let mut crowd = Crowd::new(&world, &[a, b], CrowdConfig::default()).unwrap();
 //! for _ in 0..60 {

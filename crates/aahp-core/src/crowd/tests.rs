@@ -11,17 +11,27 @@ fn orca(p: [f64; 2], g: [f64; 2]) -> AgentSpec {
     AgentSpec::new(p, g, 0.3, 1.0, Policy::Orca, false)
 }
 
-/// `n` agents on a 4 m circle walking to the opposite points (CrowdNav's circle crossing
-/// without the robot, with a small fixed noise: ORCA, as RVO2, deadlocks exactly symmetric
-/// crossings, and CrowdNav's starts are noisy).
+/// `n` agents as in CrowdNav's circle crossing (without the robot): starts on a 4 m circle with a
+/// uniform +-0.5 m of noise per coordinate from a seeded RNG, drawn again when closer than 0.8 m
+/// to another start or goal, goals opposite. (ORCA, as RVO2, deadlocks exactly symmetric
+/// crossings; CrowdNav's starts are noisy.)
 fn circle(n: usize, policy: Policy) -> Vec<AgentSpec> {
-    (0..n)
-        .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / n as f64 + 0.1 + 0.05 * ((k * 7 % 5) as f64);
-            let p = [4.0 * a.cos(), 4.0 * a.sin()];
-            AgentSpec::new(p, [-p[0], -p[1]], 0.3, 1.0, policy, false)
-        })
-        .collect()
+    use rand::{rngs::StdRng, Rng, SeedableRng};
+    let mut rng = StdRng::seed_from_u64(7);
+    let mut out: Vec<AgentSpec> = Vec::new();
+    while out.len() < n {
+        let a = rng.random::<f64>() * std::f64::consts::TAU;
+        let p = [
+            4.0 * a.cos() + rng.random::<f64>() - 0.5,
+            4.0 * a.sin() + rng.random::<f64>() - 0.5,
+        ];
+        let g = [-p[0], -p[1]];
+        let far = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) >= 0.8;
+        if out.iter().all(|h| far(h.position, p) && far(h.goal, g)) {
+            out.push(AgentSpec::new(p, g, 0.3, 1.0, policy, false));
+        }
+    }
+    out
 }
 
 /// Smallest centre distance minus the radii over a run, and the crowd at the end.
@@ -123,7 +133,10 @@ fn two_orca_agents_head_on_swap_without_contact() {
     let (gap, crowd) = run(
         &w,
         // 5 cm off one line: exactly head-on, ORCA's two agents brake to a standstill.
-        &[orca([-4.0, 0.05], [4.0, 0.05]), orca([4.0, 0.0], [-4.0, 0.0])],
+        &[
+            orca([-4.0, 0.05], [4.0, 0.05]),
+            orca([4.0, 0.0], [-4.0, 0.0]),
+        ],
         60,
         None,
     );
@@ -137,11 +150,10 @@ fn two_orca_agents_head_on_swap_without_contact() {
 
 #[test]
 fn orca_circle_crossing_reaches_every_goal_without_contact() {
-    // ORCA with a 0.01 m pad keeps 5 agents apart (up to f32 rounding). Denser exactly
-    // symmetric crossings meet ORCA's infeasible case at the centre (every agent at once): its
-    // 3-D fallback minimises the violation, and discs overlap by a few cm (measured: 6.3 cm
-    // for 10 and 8.0 cm for 20).
-    for (n, bound) in [(5, -0.01), (10, -0.08), (20, -0.1)] {
+    // ORCA with a 0.01 m pad keeps 5 and 10 agents apart (up to f32 rounding). 20 meet ORCA's
+    // infeasible case at the centre: its 3-D fallback minimises the violation, and discs may
+    // overlap by a few cm.
+    for (n, bound) in [(5, 0.0), (10, 0.0), (20, -0.05)] {
         let agents = circle(n, Policy::Orca);
         let (gap, crowd) = run(&open(12.0), &agents, 200, None);
         eprintln!("{n} agents: smallest gap {gap}");
@@ -335,13 +347,14 @@ fn orca_robot_among_blind_humans_meets_them() {
     assert!(gap.is_finite());
 }
 
-
 #[test]
 fn zz_debug_circle() {
     let agents = circle(5, Policy::Orca);
     let mut crowd = Crowd::new(&open(12.0), &agents, CrowdConfig::default()).unwrap();
     for k in 0..200 {
         crowd.step(0.25, None).unwrap();
-        if k % 20 == 0 { eprintln!("{k} {:?}", crowd.positions()); }
+        if k % 20 == 0 {
+            eprintln!("{k} {:?}", crowd.positions());
+        }
     }
 }
