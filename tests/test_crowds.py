@@ -210,3 +210,14 @@ def test_sweep_has_the_crowd_columns():
     ok = df[df["success"]]
     assert (ok["time_to_goal"] == ok["time"]).all()
     assert (df["collision"] == (df["outcome"] == "collision")).all()
+
+
+def test_crowd_scenario_round_trips_through_toml():
+    import tomllib
+
+    from aahp.dynamic_worlds import scenario_to_toml
+    from aahp.scenario import scenario_from_dict
+
+    sc = circle_crossing(3, sees_robot=True)
+    back = scenario_from_dict(tomllib.loads(scenario_to_toml(sc)))
+    assert back.movers == sc.movers and back.time_limit == 25.0 and back.track_growth == 0.2

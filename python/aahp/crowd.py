@@ -54,6 +54,9 @@ class Track:
     linearly between them, and beyond the last one at the current velocity.
     """
 
+    #: As :attr:`aahp.Mover.reactive`.
+    reactive = True
+
     def __init__(self, mover: Mover) -> None:
         self.mover = mover
         self.name = mover.name

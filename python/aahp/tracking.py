@@ -56,7 +56,7 @@ def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None) -> np.nd
     ms = list(scenario.movers if movers is None else movers)
     # A reactive mover may change course (it gives way to others): its disc grows at
     # ``track_growth`` m/s over the prediction, as a tracked one's; a route is known exactly.
-    reactive = [not hasattr(m, "mode") for m in ms]
+    reactive = [bool(getattr(m, "reactive", False)) for m in ms]
     out = []
     for m, r in zip(ms, reactive):
         c0, c1 = m.center_at(t), m.center_at(t + dt)
