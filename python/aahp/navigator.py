@@ -185,24 +185,30 @@ class Navigator:
         self.reference = self.planner.reference_path(sc)
         self._planner_core = self.planner.build(sc, self.reference)
         self.is_apf = isinstance(self.planner, APF)
+        #: Whether :meth:`last_decision` has candidates to show (the core's planners).
+        self.records = isinstance(self._planner_core, _aahp.Planner)
         self.step_time = sc.step / sc.robot_speed
         self.period = 1.0 / sc.control_rate
         unicycle = sc.kinematics == "unicycle"
-        self._core = _aahp.Navigator(
-            self._planner_core,
-            sc.goal,
-            sc.kinematics,
-            sc.robot_speed,
-            (sc.robot_speed, sc.max_yaw_rate, sc.max_accel, sc.max_yaw_accel, self.period),
-            (float(MOTION["rotate_threshold"]), float(MOTION["rotate_gain"])),
-            REDECIDE * sc.step,
-            TRACKING_MARGIN * sc.robot_radius if unicycle else 0.0,
-            sc.tolerance,
-            min(sc.tolerance, 0.25 * sc.robot_radius),
-            (sc.recovery_mode == "rotate", sc.recovery_turn, sc.recovery_turns),
-            (self.step_time, sc.dwell),
-            sc.margin,
-        )
+        if not isinstance(self._planner_core, _aahp.Planner):
+            # A policy with a decision core of its own (ORCA as the robot's policy).
+            self._core: Any = _PolicyNavigator(self._planner_core, sc, self.step_time)
+        else:
+            self._core = _aahp.Navigator(
+                self._planner_core,
+                sc.goal,
+                sc.kinematics,
+                sc.robot_speed,
+                (sc.robot_speed, sc.max_yaw_rate, sc.max_accel, sc.max_yaw_accel, self.period),
+                (float(MOTION["rotate_threshold"]), float(MOTION["rotate_gain"])),
+                REDECIDE * sc.step,
+                TRACKING_MARGIN * sc.robot_radius if unicycle else 0.0,
+                sc.tolerance,
+                min(sc.tolerance, 0.25 * sc.robot_radius),
+                (sc.recovery_mode == "rotate", sc.recovery_turn, sc.recovery_turns),
+                (self.step_time, sc.dwell),
+                sc.margin,
+            )
         predicting = sc.predict in ("auto", "linear")
         self.tracker = ScanTracker(sc, growth=sc.track_growth) if predicting else None
         self.replanner = Replanner(sc) if sc.replan == "blocked" and self.reference is not None else None
@@ -307,6 +313,48 @@ class Navigator:
         """The planner's last decision: candidates, feasibility, objectives, local winners,
         reference point, global objectives (as ``_aahp.Planner.last_decision``)."""
         return tuple(self._core.last_decision())
+
+
+class _PolicyNavigator:
+    """The navigator's interface over a policy whose decision core is not the core's planner
+    (``aahp.ORCA``): jump kinematics, exact world only; the goal checker as the core's (onto the
+    goal when within tolerance and clear), the policy's move otherwise."""
+
+    def __init__(self, policy: Any, sc: Scenario, step_time: float) -> None:
+        if sc.kinematics != "jump":
+            raise _aahp.ScenarioError(f"this policy moves holonomically: it needs kinematics='jump', got {sc.kinematics!r}")
+        self.policy, self.sc, self.step_time = policy, sc, step_time
+        self.recoveries = 0
+        self._last_t: float | None = None
+
+    def tick(self, t: float, pose: tuple[float, float, float], velocity: tuple[float, float], scene: Any = None,
+             exact: bool = False, movers: np.ndarray | None = None, **scan: Any) -> tuple[Any, ...]:
+        if scan.get("ranges") is not None or (scene is None and not exact):
+            raise _aahp.InvalidValueError("this policy needs the movers' positions and velocities: use sensing='world'")
+        if not math.isfinite(t) or (self._last_t is not None and t < self._last_t):
+            raise _aahp.InvalidValueError(f"time must be finite and never decrease, got {t!r}")
+        self._last_t = t
+        x, y, th = pose
+        gx, gy = self.sc.goal
+        dg = math.hypot(gx - x, gy - y)
+        if dg == 0.0:
+            return (0.0, 0.0, "reached", None, None, "", False, False, float("nan"), -1)
+        world = scene if scene is not None else self.sc.world
+        if dg <= self.sc.tolerance and float(world.segment_clearance((x, y), (gx, gy))) > self.sc.robot_radius:
+            to = (gx, gy, math.atan2(gy - y, gx - x))
+            return (self.sc.robot_speed, 0.0, "driving", (gx, gy), to, "", False, False, float("nan"), -1)
+        status, nx, ny, nth, safety, choice = self.policy.step(x, y, th, scene, movers, (self.step_time, self.sc.dwell))
+        if status == "stuck":
+            reason = f"no move at {x:.2f}, {y:.2f}"
+            return (0.0, 0.0, "stuck", None, None, reason, True, False, float("nan"), -1)
+        v = math.hypot(nx - x, ny - y) / self.step_time
+        return (v, 0.0, "driving", (nx, ny), (nx, ny, nth), "", True, False, safety, choice)
+
+    def set_reference(self, points: Any) -> None:
+        self.policy.set_reference(points)
+
+    def last_decision(self) -> tuple[Any, ...]:
+        raise _aahp.InvalidValueError("this policy records no candidates")
 
 
 def _pose(p: Any) -> tuple[float, float, float]:

@@ -20,6 +20,7 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 
 from aahp import _aahp
+from aahp.crowd import CrowdStepper, crowd_metrics
 from aahp.planners import Planner, planner_from_name
 from aahp.navigator import Command, Navigator
 from aahp.tracking import exact_discs
@@ -117,6 +118,15 @@ class Result:
         pose: the robot's final command, zero once stopped). With ``kinematics="unicycle"`` every
         one is within the scenario's limits; with ``"jump"`` it is the mean velocity of the jump
         (the paper's turns are instant, so ``w`` is not bounded).
+    discomfort : float
+        Fraction of the episode's time with a mover's disc within 0.2 m of the robot's disc
+        (CrowdNav's discomfort distance; 0 without movers).
+    min_separation : float
+        Smallest gap (m) between the robot's disc and any mover's (its bounding disc) over the
+        episode; negative at an overlap, ``inf`` without movers.
+    mover_paths : list of ndarray (K, 3)
+        Every mover's motion during the episode, rows (time, x, y) between which it moves
+        linearly (a reactive mover's simulated track; a route mover's knots).
     """
 
     method: str
@@ -139,11 +149,19 @@ class Result:
     recoveries: int = 0
     times: np.ndarray = field(default_factory=lambda: np.zeros(0))
     velocities: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    discomfort: float = 0.0
+    min_separation: float = float("inf")
+    mover_paths: list[np.ndarray] = field(default_factory=list)
 
     @property
     def success(self) -> bool:
         """Whether the robot reached the goal."""
         return self.outcome == "reached"
+
+    @property
+    def timeout(self) -> bool:
+        """Whether the episode ran out of steps or time (``outcome == "max_steps"``)."""
+        return self.outcome == "max_steps"
 
 
 def _wrap(a: float) -> float:
@@ -170,9 +188,10 @@ class _Checker:
     world (the map, the unknown obstacles, the movers in space and time). It shares nothing with
     the planners but the world's exact geometry."""
 
-    def __init__(self, scenario: Scenario, scene: Any) -> None:
+    def __init__(self, scenario: Scenario, scene: Any, movers: Sequence[Any]) -> None:
         self.sc = scenario
         self.scene = scene
+        self.movers = movers
         self.r = scenario.robot_radius
         self.min_clearance = math.inf
 
@@ -189,7 +208,7 @@ class _Checker:
         self.min_clearance = min(self.min_clearance, max(c - self.r, 0.0))
         if c <= self.r:
             what = f"an obstacle (clearance {c:.3f} m <= r {self.r:.3f} m) moving from {_fmt(*a)} to {_fmt(*b)}"
-        for m in self.sc.movers:
+        for m in self.movers:
             hit, d = m.contact(a, b, self.r, t0, t1)
             self.min_clearance = min(self.min_clearance, max(d - self.r, 0.0))
             if hit and not what:
@@ -263,7 +282,14 @@ class _Host:
     def __init__(self, sc: Scenario, nav: Navigator, record: bool) -> None:
         self.sc, self.nav, self.record = sc, nav, record
         self.scene = _scene(sc)
-        self.check = _Checker(sc, self.scene)
+        self.crowd = CrowdStepper(sc)  # the reactive movers, stepped with the robot's moves
+        self.movers = self.crowd.movers
+        # The loop's scene holds the movers where they stand at the start of the step, and the
+        # checker's static test sees them there too (for route movers, as it always has). Reactive
+        # movers step into space the robot left, and out of space it enters: the checker gets a
+        # scene without them and meets them in space and time only.
+        self.check_scene = self.scene if not self.crowd.tracks else _scene(sc)
+        self.check = _Checker(sc, self.check_scene, self.movers)
         self.sensor = self.scene if self.scene is not None else sc.world
         self.fov, self.rays = sc.lidar
         self.inc = self.fov / (self.rays - 1) if self.rays > 1 else 0.0
@@ -278,7 +304,9 @@ class _Host:
 
     def movers_at(self, t: float) -> None:
         if self.scene is not None and self.sc.movers:
-            self.scene.set_moving([m.shape_at(t)._flat() for m in self.sc.movers])
+            self.scene.set_moving([m.shape_at(t)._flat() for m in self.movers])
+            if self.check_scene is not self.scene:
+                self.check_scene.set_moving([m.shape_at(t)._flat() for m in self.sc.movers if not m.reactive])
 
     def lidar(self, pose: tuple[float, float, float]) -> np.ndarray:
         return self.sensor.scan(pose, self.fov, self.rays, self.sc.sensor_range)
@@ -308,7 +336,7 @@ class _Host:
             )
         if nav.replanner is not None and (not self.unicycle or tick % self.scan_every == 0):
             nav.perceive(t, pose, self.lidar(pose), self.fov)
-        discs = nav.imaged(exact_discs(sc, t, nav.step_time)) if self.exact_movers else None
+        discs = nav.imaged(exact_discs(sc, t, nav.step_time, self.movers)) if self.exact_movers else None
         if self.scene is not None:
             return nav._tick(t, pose, vel, scene=self.scene, movers=discs)
         return nav._tick(t, pose, vel, exact=True, movers=discs)
@@ -319,7 +347,7 @@ class _Host:
         cell = sc.loop_cell or sc.step
         goal_blocked = self.scene is not None and float(self.scene.clearance(gx, gy)) <= sc.robot_radius and not sc.movers
         traffic_waits = bool(sc.movers) and not sc.traffic_loops
-        mover_radii = [(m, m.bounding_radius) for m in sc.movers] if traffic_waits else []
+        mover_radii = [(m, m.bounding_radius) for m in self.movers] if traffic_waits else []
         # Jump: ``limit`` moves; unicycle: the time they would take, in control periods.
         max_ticks = limit if not self.unicycle else int(math.ceil(limit * nav.step_time / nav.period))
         x, y, th = sc.start
@@ -332,13 +360,16 @@ class _Host:
         outcome, reason = "max_steps", ""
         sim_t = 0.0
         collisions = steps = ticks = 0
-        record_decisions = self.record and not nav.is_apf
+        record_decisions = self.record and not nav.is_apf and nav.records
         t1 = time.perf_counter()
         while True:
             dg = math.hypot(gx - x, gy - y)
             if goal_blocked and dg <= sc.sensor_range:
                 outcome = "stuck"
                 reason = f"the goal {_fmt(gx, gy)} is occupied by an obstacle not on the map (seen from {_fmt(x, y)})"
+                break
+            if sc.time_limit is not None and sim_t >= sc.time_limit - 1e-9 and dg > 0:
+                reason = f"time limit {sc.time_limit:g} s reached at {_fmt(x, y)}, {dg:.2f} m from the goal"
                 break
             if (steps if not self.unicycle else ticks) >= max_ticks and dg > 0:
                 if self.unicycle:
@@ -370,6 +401,7 @@ class _Host:
                 # takes its length over the speed.
                 duration = self.dt if (cmd.decided or turn) else math.hypot(nx - x, ny - y) / sc.robot_speed
             cmds.append((v, w))
+            self.crowd.advance((x, y), (nx, ny), sim_t, sim_t + duration, sc.robot_radius)
             hit = check.move((x, y), (nx, ny), sim_t, sim_t + duration)
             if not self.unicycle:
                 self.between((x, y), (nx, ny, nth), sim_t)
@@ -410,6 +442,11 @@ class _Host:
         elapsed = time.perf_counter() - t1
         cmds.append((0.0, 0.0) if outcome == "reached" else (v, w))
         path = np.column_stack([xs, ys])
+        times = np.asarray(ts)
+        mover_paths = self.crowd.paths(sim_t) if self.movers else []
+        discomfort, separation = crowd_metrics(
+            path, times, mover_paths, [m.bounding_radius for m in self.movers], sc.robot_radius
+        )
         seg = np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1]))
         dth = [abs(_wrap(b - a)) for a, b in zip(ths[:-1], ths[1:])]
         return Result(
@@ -431,8 +468,11 @@ class _Host:
             time=sim_t,
             replans=nav.replans,
             recoveries=nav.recoveries,
-            times=np.asarray(ts),
+            times=times,
             velocities=np.asarray(cmds, dtype=float).reshape(-1, 2),
+            discomfort=discomfort,
+            min_separation=separation,
+            mover_paths=mover_paths,
         )
 
 

@@ -10,7 +10,8 @@
 //! - [`grid`]: occupancy grids, rasterisation with inflation, 8-connected octile A*;
 //! - [`planner`]: the per-step decisions of AHP, AAHP and APF;
 //! - [`motion`]: unicycle kinematics under speed and acceleration limits, and the tracking law;
-//! - [`navigator`]: the robot side of an episode, one call per control tick.
+//! - [`navigator`]: the robot side of an episode, one call per control tick;
+//! - [`crowd`]: reactive walkers (ORCA, social force) stepped in time.
 //!
 //! Units are metres and radians everywhere; angles are wrapped to (-pi, pi]. Grid arrays are
 //! indexed `[row, col]`, row-major. Objectives are always in the order (distance, rotation, safety).
@@ -19,6 +20,7 @@
 #![deny(missing_docs)]
 
 pub mod ahp;
+pub mod crowd;
 pub mod error;
 pub mod grid;
 pub mod motion;
