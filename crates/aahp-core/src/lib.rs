@@ -8,7 +8,9 @@
 //!   (Sec. III-A) and batch scoring of many weight vectors against many candidates;
 //! - [`world`]: the robot's world as `parry2d` shapes in one BVH, ray-cast lidar and clearance;
 //! - [`grid`]: occupancy grids, rasterisation with inflation, 8-connected octile A*;
-//! - [`planner`]: the per-step decisions of AHP, AAHP and APF.
+//! - [`planner`]: the per-step decisions of AHP, AAHP and APF;
+//! - [`nav`]: the robot side beyond one decision: the moving-obstacle tracker and the memory of
+//!   sensed obstacles.
 //!
 //! Units are metres and radians everywhere; angles are wrapped to (-pi, pi]. Grid arrays are
 //! indexed `[row, col]`, row-major. Objectives are always in the order (distance, rotation, safety).
@@ -19,6 +21,7 @@
 pub mod ahp;
 pub mod error;
 pub mod grid;
+pub mod nav;
 pub mod planner;
 pub mod world;
 

@@ -1,0 +1,267 @@
+//! What the robot remembers of the obstacles its scans have shown (for re-planning), and whether
+//! the reference path ahead is blocked by what the current scan shows.
+
+use std::collections::BTreeMap;
+
+use super::lidar::{check_pose, check_time, unexplained_hits, Lidar};
+use crate::error::{Error, Result};
+use crate::world::{Pose2, World};
+
+/// The memory's parameters (the simulator derives them from the scenario's A* grid).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MemoryConfig {
+    /// Cell size (m) of the sensed-cell grid: the A* grid's. Default 0.1.
+    pub resolution: f64,
+    /// The grid's origin (the map's lower-left corner). Default `[0, 0]`.
+    pub origin: [f64; 2],
+    /// A scan hit is unexplained when it lies farther than this (m) from every mapped obstacle.
+    /// Default 0.075 (three quarters of the default cell).
+    pub tolerance: f64,
+    /// Hits of consecutive rays closer than this (m) are linked by a chord the path must not
+    /// cross: the robot's diameter. Default 0.4.
+    pub link: f64,
+    /// The path is blocked where it passes within this (m) of a chord: the robot's radius plus
+    /// the A* margin. Default 0.25.
+    pub reach: f64,
+    /// How far along the path ahead (m) is checked: the lidar's range. Default 3.5.
+    pub lookahead: f64,
+    /// Seconds a sensed cell is kept after it was last seen. Default 30.
+    pub memory: f64,
+}
+
+impl Default for MemoryConfig {
+    fn default() -> Self {
+        Self {
+            resolution: 0.1,
+            origin: [0.0, 0.0],
+            tolerance: 0.075,
+            link: 0.4,
+            reach: 0.25,
+            lookahead: 3.5,
+            memory: 30.0,
+        }
+    }
+}
+
+impl MemoryConfig {
+    /// Check the numbers: all finite, `resolution > 0`, the others `>= 0`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] naming the first bad field.
+    pub fn validate(&self) -> Result<()> {
+        let fields = [
+            ("resolution", self.resolution),
+            ("origin x", self.origin[0]),
+            ("origin y", self.origin[1]),
+            ("tolerance", self.tolerance),
+            ("link", self.link),
+            ("reach", self.reach),
+            ("lookahead", self.lookahead),
+            ("memory", self.memory),
+        ];
+        for (name, v) in fields {
+            let signed = name.starts_with("origin");
+            let ok = v.is_finite() && (signed || v >= 0.0) && (name != "resolution" || v > 0.0);
+            if !ok {
+                return Err(Error::InvalidValue(format!(
+                    "memory {name} must be finite{}, got {v}",
+                    if signed {
+                        ""
+                    } else {
+                        " and >= 0 (resolution > 0)"
+                    }
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The sensed-obstacle memory of one episode: the cells of the A* grid where the scans showed
+/// hits the map does not explain, each with the time it was last seen, and the monotone
+/// progress of the robot along the reference path.
+///
+/// Only what the lidar saw enters: the robot knows nothing it could not see. The A* re-plan on
+/// the map plus [`Memory::cells`] is the core's `plan_reference_path`.
+///
+/// # Example
+/// ```
+/// use aahp_core::nav::{Lidar, Memory, MemoryConfig};
+/// use aahp_core::world::{Obstacle, Pose2, World};
+/// let map = World::new([30.0, 10.0], &[]).unwrap();
+/// let seen = World::new([30.0, 10.0], &[Obstacle::Rect { min: [5.0, 3.0], max: [6.0, 7.0] }]).unwrap();
+/// let lidar = Lidar::spread(std::f64::consts::TAU, 360, 4.0);
+/// let mut m = Memory::new(MemoryConfig { lookahead: 4.0, ..Default::default() }, lidar).unwrap();
+/// let pose = Pose2::new(2.0, 5.0, 0.0);
+/// let mut ranges = vec![0.0; 360];
+/// seen.scan(pose, std::f64::consts::TAU, 4.0, &mut ranges);
+/// let chords = m.observe(&map, pose, &ranges, 0.0).unwrap();
+/// let path = [[2.0, 5.0], [28.0, 5.0]];
+/// assert!(m.blocked(&path, [2.0, 5.0], &chords).unwrap());
+/// assert!(!m.cells().is_empty());
+/// ```
+#[derive(Debug, Clone)]
+pub struct Memory {
+    config: MemoryConfig,
+    lidar: Lidar,
+    /// Cell `(i, j)` (x index, y index) -> time last seen (s). Sorted: the re-plan's world
+    /// does not depend on a hash order.
+    cells: BTreeMap<(i64, i64), f64>,
+    /// The segment of the robot's last projection onto the path.
+    seg: usize,
+}
+
+impl Memory {
+    /// An empty memory.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for a bad parameter or lidar.
+    pub fn new(config: MemoryConfig, lidar: Lidar) -> Result<Self> {
+        config.validate()?;
+        lidar.validate()?;
+        Ok(Self {
+            config,
+            lidar,
+            cells: BTreeMap::new(),
+            seg: 0,
+        })
+    }
+
+    /// The parameters.
+    pub fn config(&self) -> &MemoryConfig {
+        &self.config
+    }
+
+    /// Record the unexplained hits of one scan at time `t`; returns them as chords
+    /// `[x0, y0, x1, y1]`: each hit (a chord of length 0), then each link between the hits of
+    /// consecutive rays closer than `link` (the surface the path must not cross).
+    ///
+    /// # Errors
+    /// As [`unexplained_hits`], and for a non-finite time.
+    pub fn observe(
+        &mut self,
+        map: &World,
+        pose: Pose2,
+        ranges: &[f64],
+        t: f64,
+    ) -> Result<Vec<[f64; 4]>> {
+        check_time(t)?;
+        check_pose(pose)?;
+        let c = self.config;
+        let (idx, pts) = unexplained_hits(map, pose, &self.lidar, ranges, c.tolerance)?;
+        for p in &pts {
+            self.cells.insert(self.cell_of(*p), t);
+        }
+        let mut chords: Vec<[f64; 4]> = pts.iter().map(|p| [p[0], p[1], p[0], p[1]]).collect();
+        for k in 1..pts.len() {
+            let (a, b) = (pts[k - 1], pts[k]);
+            if idx[k] == idx[k - 1] + 1 && (b[0] - a[0]).hypot(b[1] - a[1]) < c.link {
+                chords.push([a[0], a[1], b[0], b[1]]);
+            }
+        }
+        Ok(chords)
+    }
+
+    /// The grid cell `(i, j)` of a point: `floor((p - origin) / resolution)`.
+    pub fn cell_of(&self, p: [f64; 2]) -> (i64, i64) {
+        let c = &self.config;
+        (
+            ((p[0] - c.origin[0]) / c.resolution).floor() as i64,
+            ((p[1] - c.origin[1]) / c.resolution).floor() as i64,
+        )
+    }
+
+    /// Drop the cells not seen for more than `memory` s before `t` (a worker who walked away
+    /// stops blocking the plan).
+    pub fn forget(&mut self, t: f64) {
+        let keep = self.config.memory;
+        self.cells.retain(|_, seen| !(t - *seen > keep));
+    }
+
+    /// The remembered cells `(i, j)`, sorted; cell `(i, j)` covers
+    /// `origin + [i, j] * resolution .. origin + [i + 1, j + 1] * resolution`.
+    pub fn cells(&self) -> Vec<(i64, i64)> {
+        self.cells.keys().copied().collect()
+    }
+
+    /// Start the path progress again (a new reference path).
+    pub fn restart_path(&mut self) {
+        self.seg = 0;
+    }
+
+    /// Whether the path ahead of the robot at `pos` (from its projection onto the path, up to
+    /// `lookahead` m along it, sampled every half cell) passes within `reach` of a chord.
+    ///
+    /// The projection never moves back along the path (segments from the last one on), so a
+    /// path passing near itself is not skipped.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for a non-finite point of `path`, `pos` or a chord.
+    pub fn blocked(
+        &mut self,
+        path: &[[f64; 2]],
+        pos: [f64; 2],
+        chords: &[[f64; 4]],
+    ) -> Result<bool> {
+        crate::world::check_points(path, "path")?;
+        crate::world::check_points(&[pos], "position")?;
+        if let Some(i) = chords.iter().position(|c| !c.iter().all(|v| v.is_finite())) {
+            return Err(Error::InvalidValue(format!(
+                "chord {i} is not finite: {:?}",
+                chords[i]
+            )));
+        }
+        if chords.is_empty() || path.len() < 2 {
+            return Ok(false);
+        }
+        // The robot's projection onto the path.
+        let nseg = path.len() - 1;
+        let from = self.seg.min(nseg - 1);
+        let mut best = (f64::INFINITY, from, path[from]);
+        for (k, w) in path.windows(2).enumerate().skip(from) {
+            let q = project(w[0], w[1], pos);
+            let d2 = (q[0] - pos[0]) * (q[0] - pos[0]) + (q[1] - pos[1]) * (q[1] - pos[1]);
+            if d2 < best.0 {
+                best = (d2, k, q);
+            }
+        }
+        let (_, k, q) = best;
+        self.seg = k;
+        // Sample the path ahead every half cell, up to the lookahead along it.
+        let c = self.config;
+        let mut pts = vec![q];
+        let mut travelled = 0.0;
+        'walk: for (n, s1) in path[k + 1..].iter().enumerate() {
+            let s0 = if n == 0 { q } else { path[k + n] };
+            let l = (s1[0] - s0[0]).hypot(s1[1] - s0[1]);
+            let m = ((l / (0.5 * c.resolution)).ceil() as usize).max(1);
+            for j in 1..=m {
+                let f = j as f64 / m as f64;
+                pts.push([s0[0] + f * (s1[0] - s0[0]), s0[1] + f * (s1[1] - s0[1])]);
+                travelled += l / m as f64;
+                if travelled > c.lookahead {
+                    break 'walk;
+                }
+            }
+        }
+        for ch in chords {
+            let (a, b) = ([ch[0], ch[1]], [ch[2], ch[3]]);
+            for p in &pts {
+                let q = project(a, b, *p);
+                if (p[0] - q[0]).hypot(p[1] - q[1]) <= c.reach {
+                    return Ok(true);
+                }
+            }
+        }
+        Ok(false)
+    }
+}
+
+/// The point of the segment `a b` nearest `p`.
+#[inline]
+fn project(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> [f64; 2] {
+    let ab = [b[0] - a[0], b[1] - a[1]];
+    let l2 = (ab[0] * ab[0] + ab[1] * ab[1]).max(1e-18);
+    let u = (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / l2).clamp(0.0, 1.0);
+    [a[0] + u * ab[0], a[1] + u * ab[1]]
+}

@@ -1,0 +1,348 @@
+//! Perception and memory alone: hand-made worlds, expected values worked out from the geometry.
+
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+use super::*;
+use crate::error::Error;
+use crate::world::{Obstacle, Pose2, World};
+
+fn circle(x: f64, y: f64, r: f64) -> Obstacle {
+    Obstacle::Circle {
+        center: [x, y],
+        radius: r,
+    }
+}
+
+/// A scan of `truth` from `pose` with `lidar`.
+fn scan(truth: &World, pose: Pose2, lidar: &Lidar) -> Vec<f64> {
+    let mut r = vec![0.0; lidar.n_rays];
+    truth.scan(pose, TAU, lidar.range_max, &mut r);
+    r
+}
+
+/// Issue 16's pole field in miniature: 12 static poles (r = 0.1 m) the map does not know, in
+/// front of and beside a robot driving up through them at 1 m/s with a 10 m lidar at 10 Hz,
+/// weaving (its heading swings by 0.6 rad). No track may ever be moving.
+#[test]
+fn static_poles_seen_from_a_moving_robot_are_never_moving() {
+    let map = World::new([8.0, 16.0], &[]).unwrap();
+    let mut poles = Vec::new();
+    for (k, y) in [5.0, 6.3, 7.6, 8.9].iter().enumerate() {
+        for x in [2.2, 3.4, 5.1] {
+            poles.push(circle(x + 0.3 * k as f64, *y, 0.1));
+        }
+    }
+    let truth = World::new([8.0, 16.0], &poles).unwrap();
+    let lidar = Lidar::spread(TAU, 360, 10.0);
+    let mut p = Perception::new(TrackerConfig::default(), lidar).unwrap();
+    let mut tracked = 0;
+    for k in 0..100 {
+        let t = 0.1 * k as f64;
+        let pose = Pose2::new(
+            4.0 + 0.3 * (0.7 * t).sin(),
+            1.0 + t,
+            FRAC_PI_2 + 0.6 * (1.3 * t).sin(),
+        );
+        let discs = p
+            .update(&map, pose, &scan(&truth, pose, &lidar), t)
+            .unwrap();
+        assert!(
+            discs.is_empty(),
+            "t = {t:.1}: a static pole became a moving disc: {discs:?}"
+        );
+        tracked = tracked.max(p.tracks().len());
+        for tr in p.tracks() {
+            assert!(!tr.is_moving(), "t = {t:.1}: {tr:?}");
+        }
+    }
+    assert!(
+        tracked >= 4,
+        "the poles were tracked (as static): {tracked}"
+    );
+}
+
+/// The same poles, and a walker crossing the robot's way at 1 m/s: it is moving within half a
+/// second, with its velocity, while the poles stay static.
+#[test]
+fn a_walker_crossing_at_1_m_s_is_moving() {
+    let map = World::new([8.0, 16.0], &[]).unwrap();
+    let lidar = Lidar::spread(TAU, 360, 10.0);
+    let mut p = Perception::new(TrackerConfig::default(), lidar).unwrap();
+    let mut first_moving = None;
+    for k in 0..30 {
+        let t = 0.1 * k as f64;
+        let walker = circle(1.0 + t, 6.0, 0.3);
+        let truth = World::new([8.0, 16.0], &[walker, circle(6.0, 8.0, 0.1)]).unwrap();
+        let pose = Pose2::new(4.0, 2.0 + 0.5 * t, FRAC_PI_2);
+        let discs = p
+            .update(&map, pose, &scan(&truth, pose, &lidar), t)
+            .unwrap();
+        assert!(discs.len() <= 1, "the pole is not moving: {discs:?}");
+        if let Some(d) = discs.first() {
+            first_moving.get_or_insert(t);
+            if t >= 1.0 {
+                assert!(
+                    (d.velocity[0] - 1.0).abs() < 0.15 && d.velocity[1].abs() < 0.15,
+                    "{d:?}"
+                );
+                assert!(
+                    (d.center[0] - (1.0 + t)).abs() < 0.1 && (d.center[1] - 6.0).abs() < 0.1,
+                    "{d:?}"
+                );
+            }
+        }
+    }
+    let t = first_moving.expect("the walker is moving");
+    assert!(t <= 0.5, "moving after {t} s");
+}
+
+/// A disc's growth is `growth_sigma` velocity deviations: large when the walker has just been
+/// seen, smaller once its velocity is known; a constant when one is set.
+#[test]
+fn growth_follows_the_covariance() {
+    let map = World::new([20.0, 20.0], &[]).unwrap();
+    let lidar = Lidar::spread(TAU, 720, 5.0);
+    let run = |config: TrackerConfig| {
+        let mut p = Perception::new(config, lidar).unwrap();
+        let pose = Pose2::new(2.0, 10.0, 0.0);
+        let mut growth = Vec::new();
+        for k in 0..20 {
+            let truth =
+                World::new([20.0, 20.0], &[circle(5.0, 9.0 + 0.1 * k as f64, 0.3)]).unwrap();
+            let discs = p
+                .update(&map, pose, &scan(&truth, pose, &lidar), 0.1 * k as f64)
+                .unwrap();
+            if let Some(d) = discs.first() {
+                let tr = p.tracks().iter().find(|t| t.is_moving()).unwrap();
+                growth.push((d.growth, tr.sigma_v()));
+            }
+        }
+        growth
+    };
+    let c = TrackerConfig::default();
+    let g = run(c);
+    assert!(g.len() >= 10);
+    for (growth, sigma) in &g {
+        assert!((growth - (c.growth_sigma * sigma).min(c.max_growth)).abs() < 1e-12);
+    }
+    assert!(g[0].0 > g[g.len() - 1].0 + 0.05, "{g:?}");
+    // Steady state of the default filter: about 0.23 m/s of velocity deviation.
+    assert!((g[g.len() - 1].1 - 0.23).abs() < 0.03, "{g:?}");
+    let fixed = run(TrackerConfig {
+        growth: Some(0.4),
+        ..c
+    });
+    assert!(fixed.iter().all(|(growth, _)| *growth == 0.4));
+}
+
+#[test]
+fn a_box_the_map_does_not_know_settles_and_stops_being_tracked() {
+    let map = World::new([20.0, 20.0], &[]).unwrap();
+    let truth = World::new(
+        [20.0, 20.0],
+        &[Obstacle::Rect {
+            min: [5.0, 9.0],
+            max: [6.0, 11.0],
+        }],
+    )
+    .unwrap();
+    let lidar = Lidar::spread(TAU, 720, 5.0);
+    let mut p = Perception::new(TrackerConfig::default(), lidar).unwrap();
+    let pose = Pose2::new(2.0, 10.0, 0.0);
+    let mut counts = Vec::new();
+    for k in 0..26 {
+        p.observe(&map, pose, &scan(&truth, pose, &lidar), 0.1 * k as f64)
+            .unwrap();
+        counts.push(p.tracks().len());
+        assert!(p.moving_discs().is_empty());
+    }
+    assert_eq!(counts[0], 1);
+    assert_eq!(counts[25], 0, "{counts:?}");
+}
+
+#[test]
+fn bad_scans_are_errors_not_panics() {
+    let map = World::new([10.0, 10.0], &[]).unwrap();
+    let lidar = Lidar::spread(TAU, 8, 5.0);
+    let mut p = Perception::new(TrackerConfig::default(), lidar).unwrap();
+    let mut m = Memory::new(MemoryConfig::default(), lidar).unwrap();
+    let pose = Pose2::new(5.0, 5.0, 0.0);
+    let mut r = vec![1.0; 8];
+    r[3] = f64::NAN;
+    assert!(matches!(
+        p.observe(&map, pose, &r, 0.0),
+        Err(Error::InvalidValue(_))
+    ));
+    assert!(matches!(
+        m.observe(&map, pose, &r, 0.0),
+        Err(Error::InvalidValue(_))
+    ));
+    r[3] = -1.0;
+    assert!(matches!(
+        p.observe(&map, pose, &r, 0.0),
+        Err(Error::InvalidValue(_))
+    ));
+    assert!(matches!(
+        p.observe(&map, pose, &[1.0; 7], 0.0),
+        Err(Error::Shape(_))
+    ));
+    assert!(matches!(
+        m.observe(&map, pose, &[1.0; 9], 0.0),
+        Err(Error::Shape(_))
+    ));
+    let ok = [1.0, f64::INFINITY, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+    assert!(p
+        .observe(&map, Pose2::new(f64::NAN, 5.0, 0.0), &ok, 0.0)
+        .is_err());
+    assert!(p.observe(&map, pose, &ok, f64::INFINITY).is_err());
+    assert!(p.observe(&map, pose, &ok, 0.0).is_ok());
+    // Bad parameters and lidars.
+    let bad = TrackerConfig {
+        noise: 0.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        Perception::new(bad, lidar),
+        Err(Error::InvalidValue(_))
+    ));
+    assert!(TrackerConfig {
+        growth: Some(f64::NAN),
+        ..Default::default()
+    }
+    .validate()
+    .is_err());
+    assert!(Perception::new(TrackerConfig::default(), Lidar::spread(TAU, 0, 5.0)).is_err());
+    assert!(Memory::new(
+        MemoryConfig {
+            resolution: 0.0,
+            ..Default::default()
+        },
+        lidar
+    )
+    .is_err());
+    // A path or chord that is not finite.
+    assert!(m
+        .blocked(&[[0.0, 0.0], [f64::NAN, 1.0]], [0.0, 0.0], &[[1.0; 4]])
+        .is_err());
+    assert!(m
+        .blocked(
+            &[[0.0, 0.0], [1.0, 1.0]],
+            [0.0, 0.0],
+            &[[f64::INFINITY, 0.0, 0.0, 0.0]]
+        )
+        .is_err());
+}
+
+fn memory() -> Memory {
+    let cfg = MemoryConfig {
+        resolution: 0.1,
+        reach: 0.3,
+        lookahead: 4.0,
+        ..Default::default()
+    };
+    Memory::new(cfg, Lidar::spread(TAU, 360, 4.0)).unwrap()
+}
+
+#[test]
+fn blocked_sees_a_chord_across_the_path_ahead() {
+    let path = [[0.0, 0.0], [2.0, 0.0], [2.0, 5.0]];
+    // A wall across the first segment, 1 m ahead.
+    assert!(memory()
+        .blocked(&path, [0.0, 0.0], &[[1.0, -1.0, 1.0, 1.0]])
+        .unwrap());
+    // The same wall 0.35 m beside the path (reach 0.3): free; at 0.25 m: blocked.
+    assert!(!memory()
+        .blocked(&path, [0.0, 0.0], &[[1.0, 0.35, 1.5, 0.35]])
+        .unwrap());
+    assert!(memory()
+        .blocked(&path, [0.0, 0.0], &[[1.0, 0.25, 1.5, 0.25]])
+        .unwrap());
+    // A lone hit (a chord of length 0) on the second segment, 3 m along the path: within the
+    // 4 m lookahead; at 4.5 m along it: beyond.
+    assert!(memory()
+        .blocked(&path, [0.0, 0.0], &[[2.0, 1.0, 2.0, 1.0]])
+        .unwrap());
+    assert!(!memory()
+        .blocked(&path, [0.0, 0.0], &[[2.0, 2.6, 2.0, 2.6]])
+        .unwrap());
+    // Behind the robot: free.
+    assert!(!memory()
+        .blocked(&path, [1.0, 0.0], &[[0.2, -1.0, 0.2, 1.0]])
+        .unwrap());
+    // Nothing seen, or no path: never blocked.
+    assert!(!memory().blocked(&path, [0.0, 0.0], &[]).unwrap());
+    assert!(!memory()
+        .blocked(&path[..1], [0.0, 0.0], &[[0.0, 0.0, 0.0, 0.0]])
+        .unwrap());
+}
+
+#[test]
+fn blocked_progress_never_moves_back_along_a_path_passing_near_itself() {
+    // Out along y = 0 and back along y = 0.2: from (3, 0.2) on the way back, the robot is on
+    // the last segment; an obstacle at (3.5, 0) on the way out is behind it.
+    let path = [[0.0, 0.0], [4.0, 0.0], [4.0, 0.2], [0.0, 0.2]];
+    let mut m = memory();
+    let hit = [[2.0, -0.5, 2.0, -0.5]];
+    assert!(!m.blocked(&path, [0.0, 0.0], &hit).unwrap()); // 0.5 m beside the path
+    assert!(!m.blocked(&path, [4.0, 0.1], &hit).unwrap());
+    // Now ahead on the way back at x = 2, 0.7 m off: still free; its progress stayed on the
+    // way back, so a hit near (3.5, 0) behind it on the way out does not block.
+    assert!(!m
+        .blocked(&path, [3.0, 0.2], &[[3.5, -0.15, 3.5, -0.15]])
+        .unwrap());
+    m.restart_path();
+    assert!(m
+        .blocked(&path, [0.0, 0.0], &[[3.5, -0.15, 3.5, -0.15]])
+        .unwrap());
+}
+
+#[test]
+fn memory_keeps_the_cells_it_saw_and_forgets_them() {
+    let map = World::new([10.0, 10.0], &[]).unwrap();
+    let truth = World::new([10.0, 10.0], &[circle(5.0, 5.0, 0.5)]).unwrap();
+    let lidar = Lidar::spread(TAU, 360, 4.0);
+    let mut m = Memory::new(MemoryConfig::default(), lidar).unwrap();
+    let pose = Pose2::new(2.0, 5.0, 0.0);
+    let chords = m
+        .observe(&map, pose, &scan(&truth, pose, &lidar), 0.0)
+        .unwrap();
+    let cells = m.cells();
+    assert!(!cells.is_empty());
+    // Every hit is on the near face of the disc, x in [4.5, 5]: cells 45..=49.
+    assert!(
+        cells
+            .iter()
+            .all(|&(i, j)| (44..=50).contains(&i) && (44..=55).contains(&j)),
+        "{cells:?}"
+    );
+    assert!(chords.len() > cells.len() / 2);
+    m.forget(30.0);
+    assert_eq!(m.cells().len(), cells.len());
+    m.forget(30.5);
+    assert!(m.cells().is_empty());
+}
+
+#[test]
+fn wall_images_skip_grazing_and_standing_discs() {
+    use crate::planner::MovingDisc;
+    let w = World::new(
+        [10.0, 10.0],
+        &[Obstacle::Rect {
+            min: [0.0, 0.0],
+            max: [1.0, 10.0],
+        }],
+    )
+    .unwrap();
+    let d = MovingDisc {
+        growth: 0.1,
+        ..MovingDisc::new([3.0, 5.0], [-1.0, 0.0], 0.3)
+    };
+    let out = wall_images(&w, &[d], 2.5, 0.2);
+    assert_eq!(out.len(), 2);
+    assert!((out[1].center[0] + 0.4).abs() < 1e-6 && (out[1].center[1] - 5.0).abs() < 1e-6);
+    assert_eq!(out[1].growth, 0.1);
+    assert_eq!(wall_images(&w, &[d], 1.5, 0.2).len(), 1); // too far to get there
+    let along = MovingDisc::new([3.0, 5.0], [0.0, 1.0], 0.3);
+    let still = MovingDisc::new([3.0, 5.0], [0.0, 0.0], 0.3);
+    assert_eq!(wall_images(&w, &[along, still], 2.5, 0.2).len(), 2);
+}
