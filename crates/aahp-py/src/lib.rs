@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 mod ahp;
 mod errors;
 mod grid;
+mod nav;
 mod planner;
 mod scene;
 mod world;
@@ -21,5 +22,6 @@ fn _aahp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     grid::register(m)?;
     planner::register(m)?;
     scene::register(m)?;
+    nav::register(m)?;
     Ok(())
 }

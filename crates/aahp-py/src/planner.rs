@@ -65,7 +65,10 @@ fn costs(c: CostArgs) -> CostConfig {
     }
 }
 
-fn rows<const N: usize>(a: &PyReadonlyArray2<'_, f64>, what: &str) -> PyResult<Vec<[f64; N]>> {
+pub(crate) fn rows<const N: usize>(
+    a: &PyReadonlyArray2<'_, f64>,
+    what: &str,
+) -> PyResult<Vec<[f64; N]>> {
     let shape = a.shape();
     if shape[1] != N {
         return Err(ShapeError::new_err(format!(
@@ -478,7 +481,7 @@ fn recover<S: aahp_core::planner::Sensed>(
 
 /// Moving discs from an `(n, 5)` array `(cx, cy, vx, vy, radius)` or an `(n, 6)` one whose
 /// last column is the radius's growth (m/s) over the prediction.
-fn discs(a: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Vec<MovingDisc>> {
+pub(crate) fn discs(a: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Vec<MovingDisc>> {
     let Some(a) = a else { return Ok(Vec::new()) };
     let disc = |r: &[f64], growth: f64| MovingDisc {
         center: [r[0], r[1]],

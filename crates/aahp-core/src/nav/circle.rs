@@ -56,14 +56,15 @@ fn solve3(mut a: [[f64; 4]; 3], tiny: f64) -> Option<[f64; 3]> {
                 piv = r;
             }
         }
-        if !(a[piv][c].abs() > tiny) {
+        if a[piv][c].is_nan() || a[piv][c].abs() <= tiny {
             return None;
         }
         a.swap(c, piv);
         for r in c + 1..3 {
             let f = a[r][c] / a[c][c];
-            for k in c..4 {
-                a[r][k] -= f * a[c][k];
+            let pivot_row = a[c];
+            for (x, p) in a[r].iter_mut().zip(pivot_row.iter()).skip(c) {
+                *x -= f * p;
             }
         }
     }

@@ -43,13 +43,13 @@ fn image(map: &World, d: &MovingDisc, horizon: f64, min_cos: f64) -> Option<Movi
     let [vx, vy] = d.velocity;
     let r = d.radius;
     let s = vx.hypot(vy);
-    if !(s >= 1e-6) || !horizon.is_finite() {
+    if s.is_nan() || s < 1e-6 || !horizon.is_finite() {
         return None;
     }
     let (ux, uy) = (vx / s, vy / s);
     let reach = s * horizon + 2.0 * r;
     let hit = map.cast_ray([cx, cy], uy.atan2(ux), reach);
-    if !(hit < reach) {
+    if hit.is_nan() || hit >= reach {
         return None;
     }
     let before = (hit - 0.02).max(0.0);
@@ -58,12 +58,12 @@ fn image(map: &World, d: &MovingDisc, horizon: f64, min_cos: f64) -> Option<Movi
     let nx = map.clearance([px + e, py]) - map.clearance([px - e, py]);
     let ny = map.clearance([px, py + e]) - map.clearance([px, py - e]);
     let nn = nx.hypot(ny);
-    if !(nn >= 1e-9) {
+    if nn.is_nan() || nn < 1e-9 {
         return None;
     }
     let (nx, ny) = (nx / nn, ny / nn);
     let cos = -(ux * nx + uy * ny);
-    if !(cos >= min_cos) || cos <= 0.0 {
+    if cos.is_nan() || cos < min_cos || cos <= 0.0 {
         return None;
     }
     let back = hit - r / cos; // how far the centre goes before the disc touches the surface

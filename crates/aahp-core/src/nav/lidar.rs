@@ -146,7 +146,7 @@ pub fn unexplained_hits(
     let mut idx = Vec::new();
     let mut pts = Vec::new();
     for (i, &r) in ranges.iter().enumerate() {
-        if !(r < limit) {
+        if r.is_nan() || r >= limit {
             continue;
         }
         let a = lidar.angle(pose.theta, i);

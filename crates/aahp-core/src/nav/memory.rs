@@ -175,7 +175,7 @@ impl Memory {
     /// stops blocking the plan).
     pub fn forget(&mut self, t: f64) {
         let keep = self.config.memory;
-        self.cells.retain(|_, seen| !(t - *seen > keep));
+        self.cells.retain(|_, seen| t - *seen <= keep || t.is_nan());
     }
 
     /// The remembered cells `(i, j)`, sorted; cell `(i, j)` covers
