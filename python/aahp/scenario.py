@@ -111,9 +111,13 @@ class Scenario:
         the scans between two decisions (taken from the robot's pose along the move), as a
         real robot's tracker runs at its lidar's rate (at most ``MAX_SCANS_PER_STEP`` = 64 scans
         per step). The planner decides once per step.
-    track_growth : float, default 0.4
+    track_growth : float or None, default 0.4
         m/s at which a tracked mover's disc grows over the prediction (scan sensing): a walker
-        may change course. 0 trusts the tracked velocity exactly. See ``docs/dynamic.md``.
+        may change course. 0 trusts the tracked velocity exactly. ``None``: each track's own
+        velocity uncertainty (two standard deviations of its Kalman filter's velocity, at most
+        1 m/s; about 0.45 m/s for a walker tracked for a second, more for one just seen or
+        turning), measured worse than the constant (``docs/dynamic.md``, "Static or moving").
+        The default is the core tracker's.
     dwell : float, default 2.0
         With ``predict="auto"``: seconds after a step during which the robot, were it to stop at
         the candidate, must stay clear of every predicted mover (keeps it out of an approaching
@@ -191,7 +195,7 @@ class Scenario:
     scan_margin: float | None = None
     predict: str = "auto"
     scan_rate: float = 10.0
-    track_growth: float = 0.4
+    track_growth: float | None = _aahp.Perception.defaults()["growth"]
     dwell: float = 2.0
     recovery: str = "auto"
     recovery_turn: float = _E["recovery_turn"]
@@ -241,7 +245,8 @@ class Scenario:
             _non_negative("scan_margin", self.scan_margin)
         _non_negative("dwell", self.dwell)
         _positive("scan_rate", self.scan_rate)
-        _non_negative("track_growth", self.track_growth)
+        if self.track_growth is not None:
+            _non_negative("track_growth", self.track_growth)
         for name in ("goal_tolerance", "loop_cell", "step_length", "lidar_fov"):
             if getattr(self, name) is not None:
                 _positive(name, getattr(self, name))

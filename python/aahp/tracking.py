@@ -8,45 +8,34 @@ m/s over the prediction) is infeasible, and eq. 15/18 see the discs where they w
 end of the step. :func:`wall_images` adds the mirror image of a disc whose course runs into a
 mapped wall (a mover turns there; it does not walk through).
 
-The scan tracker (:class:`ScanTracker`) knows nothing but the scans and the map the robot was
+The scan tracker (:class:`ScanTracker`) is the core's ``nav::Perception`` (plain ``f64``
+arithmetic in a fixed order: the same numbers on every machine of one kind, unlike numpy's
+CPU-dispatched kernels; issue 15). It knows nothing but the scans and the map the robot was
 given: hits that the map does not explain are clustered along the scan, fitted with circles and
 tracked by constant-velocity Kalman filters, fed by every scan of the lidar (``scan_rate``), not
-only the scans of decisions.
+only the scans of decisions. Only tracks whose velocity is significant against their own
+covariance become moving discs (issue 16: the robot's view of static unmapped poles is not a
+crowd); see ``docs/dynamic.md``, "Static or moving".
 
 >>> import aahp, numpy as np
 >>> w = aahp.World(size=(20, 20))
 >>> sc = aahp.Scenario(w, (2, 10, 0), (18, 10), robot_radius=0.3, sensor_range=5.0)
->>> t = ScanTracker(sc)
->>> for k in range(6):  # a 0.4 m disc 3 m ahead moving up at 1 m/s, scanned at 10 Hz
+>>> t = ScanTracker(sc, fov=np.pi, n_rays=181)
+>>> for k in range(8):  # a 0.4 m disc 3 m ahead moving up at 1 m/s, scanned at 10 Hz
 ...     seen = aahp.World(size=(20, 20), obstacles=[aahp.Circle(5, 10 + 0.1 * k, 0.4)])
 ...     discs = t.update((2, 10, 0), seen.scan((2, 10, 0), np.pi, 181, 5.0), np.pi, 0.1 * k)
->>> len(discs), round(float(discs[0, 1]), 2), round(float(discs[0, 3]), 1), round(float(discs[0, 4]), 2)
-(1, 10.5, 1.0, 0.55)
+>>> len(discs), round(float(discs[0, 1]), 1), round(float(discs[0, 3]), 1), round(float(discs[0, 4]), 2)
+(1, 10.7, 1.0, 0.55)
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-
-def unexplained_hits(
-    scenario: Any, pose: tuple[float, float, float], ranges: np.ndarray, fov: float, tolerance: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """The hits of one scan that the map does not explain: ``(ray indices (k,), points (k, 2))``,
-    in ray order. A hit is a range short of the lidar's; it is unexplained when it lies farther
-    than ``tolerance`` from every obstacle of the scenario's map."""
-    n = len(ranges)
-    idx = np.flatnonzero(ranges < scenario.sensor_range * (1 - 1e-9))
-    ang = pose[2] + (np.linspace(-0.5 * fov, 0.5 * fov, n) if n > 1 else np.zeros(1))[idx]
-    pts = np.column_stack([pose[0] + ranges[idx] * np.cos(ang), pose[1] + ranges[idx] * np.sin(ang)])
-    if len(pts):
-        keep = np.atleast_1d(scenario.world.clearance(pts)) > tolerance
-        idx, pts = idx[keep], pts[keep]
-    return idx, pts
+from aahp import _aahp
 
 
 def exact_discs(scenario: Any, t: float, dt: float) -> np.ndarray:
@@ -59,170 +48,97 @@ def exact_discs(scenario: Any, t: float, dt: float) -> np.ndarray:
     return np.asarray(out, dtype=np.float64).reshape(-1, 5)
 
 
-@dataclass
-class _Track:
-    x: np.ndarray  # (4,) position (m) and velocity (m/s)
-    P: np.ndarray  # (4, 4) its covariance
-    radius: float
-    t: float  # time of x
-    seen: float  # when it was last matched to a cluster
-    hits: int = 1
+#: "Not given": the core's default applies.
+_CORE_DEFAULT: Any = object()
 
 
-@dataclass
+def scan_tolerance(scenario: Any) -> float:
+    """How far (m) from every mapped obstacle a scan hit must lie to be unexplained (tracking):
+    three quarters of an A* cell, at least twice the scan margin."""
+    return max(0.75 * scenario.astar_grid[0], 2 * scenario.margin, 1e-6)
+
+
 class ScanTracker:
-    """Tracks the scan clusters the map does not explain, with a constant-velocity Kalman filter
-    per track (scan sensing).
+    """Tracks the scan clusters the map does not explain (scan sensing): a thin wrapper of the
+    core's ``nav::Perception``.
 
     Every scan (:meth:`observe`; the simulator feeds it at ``scan_rate`` while the robot moves,
-    not only at decisions) is cut into clusters of unexplained hits (consecutive rays whose hits
-    are closer than ``link`` m). Hits in cells (``cell`` m) that have been hit in every scan for
-    ``settle`` s are static (a box the map does not know, a worker who stopped): they stay in the
-    scan the planner sees, but are not tracked. (From a moving robot the cells at the ends of a
-    box's face come and go, and give short-lived tracks; counting the neighbours of settled
-    cells as settled removed those but lost walkers next to boxes: more collisions, measured.)
-    A cluster's centre and radius come from a circle fit when it is plausible (its radius between half and twice the cluster's spread, its centre
-    beyond the hits), otherwise from the centroid moved back by half the spread with radius 1.5
-    spread. Clusters are matched one to one to the predicted tracks, nearest first, within
-    ``gate`` m plus three position deviations; a track's filter (white-acceleration process noise
-    ``accel``, measurement noise ``noise``) re-learns the velocity when the innovation is
-    improbable (chi-square above ``maneuver``: a walker turning round), and an unmatched track is
-    kept for ``coast`` s. Speeds are capped at ``max_speed``.
+    not only at decisions) is cut into clusters of unexplained hits; hits in cells hit in every
+    scan for ``settle`` s are static (a box the map does not know, a worker who stopped) and not
+    tracked; clusters are fitted with circles and tracked by constant-velocity Kalman filters.
+    :meth:`update` returns the *moving* tracks as discs ``(cx, cy, vx, vy, radius + pad,
+    growth)``: a track is moving when its velocity is significant against its own covariance
+    (chi-square above ``moving_chi2``, 2 dof) and its displacement since it started is too, at
+    least ``min_speed``. A static cluster gives no disc: it is an obstacle in the scan already.
+    A track too young to tell (fewer than ``min_hits`` scans since it started or re-learnt its
+    velocity) is unknown and gives a disc too: it may be a walker just seen. The disc's growth
+    over the prediction is the constant ``growth`` (m/s), or with ``growth=None``
+    ``growth_sigma`` standard deviations of the track's velocity.
 
-    :meth:`update` returns the tracks as moving discs ``(cx, cy, vx, vy, radius + pad, growth)``:
-    the disc's radius grows at ``growth`` m/s over the prediction (a walker may change course;
-    measured in ``docs/dynamic.md``).
+    Parameters
+    ----------
+    scenario : Scenario
+        The map the robot was given (``scenario.world``) and its lidar (``scenario.lidar``,
+        ``sensor_range``).
+    growth : float or None, optional
+        Constant growth (m/s) of every disc (the core's default: 0.4); ``None``: from each
+        track's covariance (``growth_sigma`` velocity deviations, at most ``max_growth``).
+    fov, n_rays : optional
+        The scans' field of view and ray count (default: ``scenario.lidar``).
+    **params : float
+        Any other parameter of the core's tracker by name (``link``, ``pad``, ``accel``,
+        ``noise``, ``moving_chi2``, ``min_speed``, ``settle``, ...; :meth:`defaults`).
     """
 
-    scenario: Any
-    link: float = 0.5
-    pad: float = 0.15
-    growth: float = 0.4
-    max_speed: float = 2.0
-    accel: float = 2.0
-    noise: float = 0.1
-    v0: float = 1.0
-    coast: float = 1.0
-    gate: float = 0.6
-    maneuver: float = 9.21
-    settle: float = 1.0
-    cell: float = 0.1
-    _tracks: list[_Track] = field(default_factory=list)
-    _cells: dict[tuple[int, int], tuple[float, float]] = field(default_factory=dict)
+    def __init__(self, scenario: Any, growth: Any = _CORE_DEFAULT, *, fov: float | None = None,
+                 n_rays: int | None = None, **params: float) -> None:
+        lf, lr = scenario.lidar
+        self.fov = float(lf if fov is None else fov)
+        self.n_rays = int(lr if n_rays is None else n_rays)
+        inc = self.fov / (self.n_rays - 1) if self.n_rays > 1 else 0.0
+        kw = {"tolerance": scan_tolerance(scenario), **{k: float(v) for k, v in params.items()}}
+        if growth is not _CORE_DEFAULT:
+            kw["growth"] = math.nan if growth is None else float(growth)
+        self._core = _aahp.Perception(scenario._world_core(), -0.5 * self.fov, inc, self.n_rays,
+                                      float(scenario.sensor_range), kw)
 
-    def _clusters(self, pose: tuple[float, float, float], ranges: np.ndarray, fov: float, t: float) -> list[tuple[np.ndarray, float]]:
-        sc = self.scenario
-        n = len(ranges)
-        idx, pts = unexplained_hits(sc, pose, ranges, fov, max(0.75 * sc.astar_grid[0], 2 * sc.margin, 1e-6))
-        if self.settle > 0 and len(pts):
-            keep = np.ones(len(pts), bool)
-            cells = self._cells
-            for k, (px, py) in enumerate(pts):
-                key = (int(math.floor(px / self.cell)), int(math.floor(py / self.cell)))
-                first, last = cells.get(key, (t, t))
-                if t - last > 0.35:  # not hit for a while: its streak starts again
-                    first = t
-                cells[key] = (first, t)
-                keep[k] = t - first < self.settle
-            if len(cells) > 20000:
-                self._cells = {k: v for k, v in cells.items() if t - v[1] <= 1.0}
-            idx, pts = idx[keep], pts[keep]
-        clusters: list[np.ndarray] = []
-        start = 0
-        for k in range(1, len(idx) + 1):
-            if k == len(idx) or idx[k] != idx[k - 1] + 1 or math.dist(pts[k], pts[k - 1]) > self.link:
-                clusters.append(pts[start:k])
-                start = k
-        if len(idx) and fov >= 2 * math.pi - 1e-9 and len(clusters) > 1:
-            # A full-circle scan: the last and first clusters may be one.
-            if idx[0] == 0 and idx[-1] == n - 1 and math.dist(pts[0], pts[-1]) <= self.link:
-                clusters[0] = np.vstack([clusters.pop(), clusters[0]])
-        out = []
-        for cl in clusters:
-            c = cl.mean(axis=0)
-            spread = float(np.max(np.hypot(*(cl - c).T)))
-            away = c - np.asarray(pose[:2])
-            away = away / max(float(np.hypot(*away)), 1e-9)
-            fit = _circle(cl) if len(cl) >= 4 else None
-            if fit is not None and 0.5 * spread <= fit[1] <= 2.0 * spread + 0.05 and float((fit[0] - c) @ away) > 0:
-                out.append(fit)
-            else:
-                # The hits lie on the near side of the obstacle: its centre is about half the
-                # visible width behind their centroid.
-                out.append((c + 0.5 * spread * away, 1.5 * spread))
-        return out
+    @staticmethod
+    def defaults() -> dict[str, float | None]:
+        """The core's default parameters (``growth`` ``None``: from the covariance)."""
+        return dict(_aahp.Perception.defaults())
 
-    def _predict(self, tr: _Track, t: float) -> None:
-        dt = t - tr.t
-        if dt <= 0:
-            return
-        F = np.eye(4)
-        F[0, 2] = F[1, 3] = dt
-        q = np.array([[dt**3 / 3, dt**2 / 2], [dt**2 / 2, dt]]) * self.accel**2
-        Q = np.zeros((4, 4))
-        Q[np.ix_([0, 2], [0, 2])] = q
-        Q[np.ix_([1, 3], [1, 3])] = q
-        tr.x = F @ tr.x
-        tr.P = F @ tr.P @ F.T + Q
-        tr.t = t
+    @property
+    def params(self) -> dict[str, float | None]:
+        """The parameters in effect."""
+        return dict(self._core.params)
+
+    def __getattr__(self, name: str) -> Any:
+        # The parameters read as attributes (``tracker.pad``), as before.
+        if name.startswith("_"):
+            raise AttributeError(name)
+        params = self._core.params
+        if name in params:
+            return params[name]
+        raise AttributeError(name)
+
+    def _check(self, fov: float) -> None:
+        if not math.isclose(float(fov), self.fov, rel_tol=0.0, abs_tol=1e-12):
+            raise _aahp.ShapeError(f"fov {fov} differs from the tracker's lidar ({self.fov})")
 
     def observe(self, pose: tuple[float, float, float], ranges: np.ndarray, fov: float, t: float) -> None:
         """Take one scan at time ``t`` (s) from ``pose``."""
-        meas = self._clusters(pose, ranges, fov, t)
-        self._tracks = [tr for tr in self._tracks if t - tr.seen <= self.coast]
-        for tr in self._tracks:
-            self._predict(tr, t)
-        pairs = sorted(
-            (float(np.hypot(*(tr.x[:2] - m[0]))), i, j) for i, tr in enumerate(self._tracks) for j, m in enumerate(meas)
-        )
-        used_t: set[int] = set()
-        used_m: set[int] = set()
-        H = np.eye(2, 4)
-        for d, i, j in pairs:
-            if i in used_t or j in used_m:
-                continue
-            tr = self._tracks[i]
-            if d > self.gate + 3 * math.sqrt(max(tr.P[0, 0], tr.P[1, 1])):
-                continue
-            used_t.add(i)
-            used_m.add(j)
-            z, rad = meas[j]
-            S = H @ tr.P @ H.T + np.eye(2) * self.noise**2
-            y = z - tr.x[:2]
-            if self.maneuver > 0 and float(y @ np.linalg.solve(S, y)) > self.maneuver:
-                tr.P[2:, 2:] += np.eye(2) * self.v0**2  # it turned: learn its velocity anew
-                S = H @ tr.P @ H.T + np.eye(2) * self.noise**2
-            K = tr.P @ H.T @ np.linalg.inv(S)
-            tr.x = tr.x + K @ y
-            tr.P = (np.eye(4) - K @ H) @ tr.P
-            s = math.hypot(tr.x[2], tr.x[3])
-            if s > self.max_speed:
-                tr.x[2:] *= self.max_speed / s
-            tr.radius = max(rad, 0.8 * tr.radius + 0.2 * rad) if tr.hits < 3 else 0.8 * tr.radius + 0.2 * rad
-            tr.seen = t
-            tr.hits += 1
-        for j, (z, rad) in enumerate(meas):
-            if j not in used_m:
-                P = np.diag([self.noise**2, self.noise**2, self.v0**2, self.v0**2])
-                self._tracks.append(_Track(np.array([z[0], z[1], 0.0, 0.0]), P, rad, t, t))
+        self._check(fov)
+        self._core.observe(tuple(map(float, pose)), np.ascontiguousarray(ranges, dtype=np.float64), float(t))
 
     def update(self, pose: tuple[float, float, float], ranges: np.ndarray, fov: float, t: float) -> np.ndarray:
-        """Take the scan of a decision and return the tracks as discs ``(k, 6)``."""
-        self.observe(pose, ranges, fov, t)
-        out = [(tr.x[0], tr.x[1], tr.x[2], tr.x[3], tr.radius + self.pad, self.growth) for tr in self._tracks]
-        return np.asarray(out, dtype=np.float64).reshape(-1, 6)
+        """Take the scan of a decision and return the moving tracks as discs ``(k, 6)``."""
+        self._check(fov)
+        return self._core.update(tuple(map(float, pose)), np.ascontiguousarray(ranges, dtype=np.float64), float(t))
 
-
-def _circle(pts: np.ndarray) -> tuple[np.ndarray, float] | None:
-    """Algebraic (Kasa) circle fit of ``pts`` (k, 2): ``(centre, radius)``, or None."""
-    m = pts.mean(axis=0)
-    u, v = (pts - m).T
-    sol, *_ = np.linalg.lstsq(np.column_stack([u, v, np.ones_like(u)]), -(u * u + v * v), rcond=None)
-    D, E, F = sol
-    r2 = 0.25 * (D * D + E * E) - F
-    if not (np.isfinite(r2) and r2 > 0):
-        return None
-    return np.array([m[0] - 0.5 * D, m[1] - 0.5 * E]), float(math.sqrt(r2))
+    def tracks(self) -> np.ndarray:
+        """Every track ``(k, 10)``: ``cx, cy, vx, vy, radius, sigma_v, velocity_chi2,
+        displacement_chi2, moving, static`` (the last two 1.0 or 0.0; neither: still unknown)."""
+        return self._core.tracks()
 
 
 def wall_images(world: Any, discs: np.ndarray, horizon: float, min_cos: float = 0.2) -> np.ndarray:
@@ -230,39 +146,10 @@ def wall_images(world: Any, discs: np.ndarray, horizon: float, min_cos: float = 
     ``horizon`` s, its mirror image in that obstacle's surface (moved back by its radius): a
     mover cannot walk through a wall, and the image is where it would be were it to turn back
     there. Grazing courses (cosine of incidence below ``min_cos``) get no image. The surface
-    normal is the gradient of the map's clearance just before the hit."""
-    out = [discs]
-    for row in discs:
-        cx, cy, vx, vy, r = (float(v) for v in row[:5])
-        s = math.hypot(vx, vy)
-        if s < 1e-6:
-            continue
-        ux, uy = vx / s, vy / s
-        reach = s * horizon + 2 * r
-        d = float(world.cast_ray((cx, cy), math.atan2(uy, ux), reach))
-        if not d < reach:
-            continue
-        px, py = cx + ux * max(d - 0.02, 0.0), cy + uy * max(d - 0.02, 0.0)
-        e = 0.01
-        g = np.atleast_1d(world.clearance(np.array([[px + e, py], [px - e, py], [px, py + e], [px, py - e]])))
-        n = np.array([g[0] - g[1], g[2] - g[3]])
-        nn = float(np.hypot(*n))
-        if nn < 1e-9:
-            continue
-        n /= nn
-        cos = -(ux * n[0] + uy * n[1])
-        if cos < min_cos:
-            continue
-        back = d - r / cos  # how far the centre goes before the disc touches the surface
-        if back > s * horizon:
-            continue
-        pc = np.array([cx + ux * max(back, 0.0), cy + uy * max(back, 0.0)])
-        c, v = np.array([cx, cy]), np.array([vx, vy])
-        img = np.array(row, dtype=np.float64)
-        img[:2] = c - 2 * float((c - pc) @ n) * n
-        img[2:4] = v - 2 * float(v @ n) * n
-        out.append(img[None, :])
-    return np.vstack(out)
+    normal is the gradient of the map's clearance just before the hit (the core's
+    ``nav::wall_images``). Returns ``(m, 6)`` (a 5-column input gets growth 0)."""
+    d = np.ascontiguousarray(discs, dtype=np.float64)
+    return _aahp.wall_images(world._core, d, float(horizon), float(min_cos))
 
 
-__all__ = ["ScanTracker", "exact_discs", "unexplained_hits", "wall_images"]
+__all__ = ["ScanTracker", "exact_discs", "scan_tolerance", "wall_images"]

@@ -132,11 +132,12 @@ impl PyPerception {
         disc_array(py, &self.inner.moving_discs())
     }
 
-    /// Every track `(k, 9)`: `cx, cy, vx, vy, radius, sigma_v, velocity_chi2,
-    /// displacement_chi2, moving (0/1)`.
+    /// Every track `(k, 10)`: `cx, cy, vx, vy, radius, sigma_v, velocity_chi2,
+    /// displacement_chi2, moving (0/1), static (0/1)` (neither: still unknown).
     fn tracks<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let t = self.inner.tracks();
-        Array2::from_shape_fn((t.len(), 9), |(i, j)| {
+        let c = self.inner.config();
+        Array2::from_shape_fn((t.len(), 10), |(i, j)| {
             let k = &t[i];
             let (p, v) = (k.position(), k.velocity());
             [
@@ -149,6 +150,7 @@ impl PyPerception {
                 k.velocity_chi2(),
                 k.displacement_chi2(),
                 f64::from(u8::from(k.is_moving())),
+                f64::from(u8::from(k.is_static(c))),
             ][j]
         })
         .into_pyarray(py)

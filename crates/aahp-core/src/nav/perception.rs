@@ -22,11 +22,14 @@ pub struct TrackerConfig {
     pub link: f64,
     /// Added to a track's radius in its moving disc (m). Default 0.15.
     pub pad: f64,
-    /// `None` (the default): a moving disc's radius grows over the prediction at
-    /// `growth_sigma` standard deviations of the track's velocity, `growth_sigma * sigma_v`
-    /// m/s (capped at `max_growth`): a walker whose velocity is known well gets a small disc,
-    /// one just seen or turning a large one. `Some(g)`: a constant `g` m/s for every track (the
-    /// tracker before issue 16 used 0.4 m/s; 0 trusts the tracked velocity exactly).
+    /// `Some(g)` (the default, 0.4 m/s): a disc's radius grows at the constant `g` m/s over the
+    /// prediction (a walker may change course; 0 trusts the tracked velocity exactly). `None`:
+    /// at `growth_sigma` standard deviations of the track's own velocity, `growth_sigma *
+    /// sigma_v` m/s capped at `max_growth` (a walker whose velocity is known well gets a small
+    /// disc, one just seen or turning a large one). The covariance growth is the better model
+    /// but measured worse (`docs/dynamic.md`, "Static or moving": more collisions in the
+    /// development corridors, more loops in the pole field, at every `growth_sigma` tried), so
+    /// it is not the default.
     pub growth: Option<f64>,
     /// Standard deviations of the velocity in the growth (see `growth`). Default 2.
     pub growth_sigma: f64,
@@ -69,16 +72,20 @@ pub struct TrackerConfig {
     /// `P_vv` exceeds this chi-square quantile (2 dof), its speed is at least `min_speed`, and
     /// it has gone somewhere: its displacement since it started exceeds the same quantile
     /// against the variance of its first and current positions ([`Track::displacement_chi2`]).
-    /// Default 5.99 (95%). The displacement test is there because the errors of a cluster's
-    /// centre are not white: the hits of a thin pole slide over its face as the robot moves, and
-    /// a few scans of that look like a velocity; but a static pole goes nowhere. A walker at
-    /// 1 m/s passes both within about half a second of being seen.
+    /// Default 2.0 (the 63% quantile, `1 - e^-1`): a static track must be clearly static, a
+    /// walker missed is a collision (the 95% quantile, 5.99, missed slow walkers and walkers
+    /// turning round: 6% collisions in development corridors). The displacement test is there
+    /// because the errors of a cluster's centre are not white: the hits of a thin pole slide
+    /// over its face as the robot moves, and a few scans of that look like a velocity; but a
+    /// static pole goes nowhere.
     pub moving_chi2: f64,
     /// The smallest speed (m/s) of a moving track. Default 0.2. Once moving, a track stays moving
     /// while its speed is at least this (no flicker at the threshold).
     pub min_speed: f64,
-    /// Scans a track must have been matched in before it can be moving. Default 4 (0.3 s at
-    /// 10 Hz): a filter two scans old has learnt its velocity from one difference of positions.
+    /// Scans a track must have been matched in (since it started, or last re-learnt its
+    /// velocity) before it is classified. Default 3 (0.2 s at 10 Hz): a filter two scans old has
+    /// learnt its velocity from one difference of positions. Until then the track is unknown
+    /// and is a moving disc (a walker just seen, or turning round, may be coming).
     pub min_hits: usize,
     /// Fewest hits of a cluster that is tracked. Default 3: one or two hits of a thin obstacle
     /// give no centre (they slide over its face from scan to scan, and a static obstacle's hits
@@ -95,7 +102,7 @@ impl Default for TrackerConfig {
         Self {
             link: 0.5,
             pad: 0.15,
-            growth: None,
+            growth: Some(0.4),
             growth_sigma: 2.0,
             max_growth: 1.0,
             max_speed: 2.0,
@@ -107,9 +114,9 @@ impl Default for TrackerConfig {
             maneuver: 9.21,
             settle: 1.0,
             cell: 0.1,
-            moving_chi2: 5.99,
+            moving_chi2: 2.0,
             min_speed: 0.2,
-            min_hits: 4,
+            min_hits: 3,
             min_points: 3,
             tolerance: 0.1,
         }
@@ -140,7 +147,7 @@ impl TrackerConfig {
         "tolerance",
     ];
 
-    /// Set one parameter by name (`growth` sets the constant growth).
+    /// Set one parameter by name (`growth` sets the constant growth; NaN: from the covariance).
     ///
     /// # Errors
     /// [`Error::UnknownMethod`] for an unknown name; [`Error::InvalidValue`] for a `min_hits`
@@ -156,7 +163,7 @@ impl TrackerConfig {
     pub fn set(&mut self, name: &str, value: f64) -> Result<()> {
         let slot = match name {
             "growth" => {
-                self.growth = Some(value);
+                self.growth = if value.is_nan() { None } else { Some(value) };
                 return Ok(());
             }
             "min_hits" | "min_points" => {
@@ -310,6 +317,13 @@ impl Track {
     /// Whether the track is classified as moving ([`TrackerConfig::moving_chi2`]).
     pub fn is_moving(&self) -> bool {
         self.moving
+    }
+
+    /// Whether the track is static: not moving, and seen in enough scans since it started (or
+    /// re-learnt its velocity) to tell ([`TrackerConfig::min_hits`]). A track neither moving
+    /// nor static is still unknown, and is a moving disc (it may be a walker just seen).
+    pub fn is_static(&self, config: &TrackerConfig) -> bool {
+        !self.moving && self.hits >= config.min_hits
     }
 }
 
@@ -466,10 +480,10 @@ impl Perception {
                 // motion again from here.
                 tr.x.vv += c.v0 * c.v0;
                 tr.y.vv += c.v0 * c.v0;
+                tr.hits = 0;
                 if !tr.moving {
                     tr.anchor = m.center;
                     tr.anchor_var = r;
-                    tr.hits = 0;
                 }
             }
             tr.x.update(m.center[0], r);
@@ -524,7 +538,7 @@ impl Perception {
         let c = &self.config;
         self.tracks
             .iter()
-            .filter(|tr| tr.moving)
+            .filter(|tr| !tr.is_static(c))
             .map(|tr| MovingDisc {
                 center: tr.position(),
                 velocity: tr.velocity(),

@@ -4,6 +4,7 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 
 use super::*;
 use crate::error::Error;
+use crate::planner::MovingDisc;
 use crate::world::{Obstacle, Pose2, World};
 
 fn circle(x: f64, y: f64, r: f64) -> Obstacle {
@@ -46,13 +47,23 @@ fn static_poles_seen_from_a_moving_robot_are_never_moving() {
         let discs = p
             .update(&map, pose, &scan(&truth, pose, &lidar), t)
             .unwrap();
-        assert!(
-            discs.is_empty(),
-            "t = {t:.1}: a static pole became a moving disc: {discs:?}"
-        );
         tracked = tracked.max(p.tracks().len());
         for tr in p.tracks() {
-            assert!(!tr.is_moving(), "t = {t:.1}: {tr:?}");
+            assert!(
+                !tr.is_moving(),
+                "t = {t:.1}: a static pole is moving: {tr:?}"
+            );
+        }
+        // Only tracks too young to tell (unknown) are discs, and few are (poles coming out
+        // from behind others).
+        let unknown = p
+            .tracks()
+            .iter()
+            .filter(|tr| !tr.is_static(p.config()))
+            .count();
+        assert_eq!(discs.len(), unknown);
+        if k >= 10 {
+            assert!(unknown <= 3, "t = {t:.1}: {unknown} unknown");
         }
     }
     assert!(
@@ -74,11 +85,12 @@ fn a_walker_crossing_at_1_m_s_is_moving() {
         let walker = circle(1.0 + t, 6.0, 0.3);
         let truth = World::new([8.0, 16.0], &[walker, circle(6.0, 8.0, 0.1)]).unwrap();
         let pose = Pose2::new(4.0, 2.0 + 0.5 * t, FRAC_PI_2);
-        let discs = p
-            .update(&map, pose, &scan(&truth, pose, &lidar), t)
+        p.observe(&map, pose, &scan(&truth, pose, &lidar), t)
             .unwrap();
-        assert!(discs.len() <= 1, "the pole is not moving: {discs:?}");
-        if let Some(d) = discs.first() {
+        let moving: Vec<_> = p.tracks().iter().filter(|tr| tr.is_moving()).collect();
+        assert!(moving.len() <= 1, "the pole is not moving: {moving:?}");
+        if let Some(tr) = moving.first() {
+            let d = MovingDisc::new(tr.position(), tr.velocity(), tr.radius());
             first_moving.get_or_insert(t);
             if t >= 1.0 {
                 assert!(
@@ -113,13 +125,20 @@ fn growth_follows_the_covariance() {
                 .update(&map, pose, &scan(&truth, pose, &lidar), 0.1 * k as f64)
                 .unwrap();
             if let Some(d) = discs.first() {
-                let tr = p.tracks().iter().find(|t| t.is_moving()).unwrap();
+                let tr = p
+                    .tracks()
+                    .iter()
+                    .find(|t| !t.is_static(p.config()))
+                    .unwrap();
                 growth.push((d.growth, tr.sigma_v()));
             }
         }
         growth
     };
-    let c = TrackerConfig::default();
+    let c = TrackerConfig {
+        growth: None,
+        ..Default::default()
+    };
     let g = run(c);
     assert!(g.len() >= 10);
     for (growth, sigma) in &g {
@@ -154,7 +173,8 @@ fn a_box_the_map_does_not_know_settles_and_stops_being_tracked() {
         p.observe(&map, pose, &scan(&truth, pose, &lidar), 0.1 * k as f64)
             .unwrap();
         counts.push(p.tracks().len());
-        assert!(p.moving_discs().is_empty());
+        // Unknown for its first scans (a disc), then static: no disc.
+        assert_eq!(p.moving_discs().is_empty(), k >= 2, "k = {k}");
     }
     assert_eq!(counts[0], 1);
     assert_eq!(counts[25], 0, "{counts:?}");
@@ -324,7 +344,6 @@ fn memory_keeps_the_cells_it_saw_and_forgets_them() {
 
 #[test]
 fn wall_images_skip_grazing_and_standing_discs() {
-    use crate::planner::MovingDisc;
     let w = World::new(
         [10.0, 10.0],
         &[Obstacle::Rect {
