@@ -26,9 +26,12 @@ def _scene_scan(world: aahp.World, pose: tuple[float, float, float], shapes: lis
     return seen.scan(pose, FOV, RAYS, r)
 
 
-def _tracker(world: aahp.World) -> ScanTracker:
-    sc = aahp.Scenario(world, (2.0, 10.0, 0.0), (18.0, 10.0), robot_radius=0.25, sensor_range=5.0)
-    return ScanTracker(sc)
+def _scenario(world: aahp.World) -> aahp.Scenario:
+    return aahp.Scenario(world, (2.0, 10.0, 0.0), (18.0, 10.0), robot_radius=0.25, sensor_range=5.0)
+
+
+def _tracker(world: aahp.World, **params: float) -> ScanTracker:
+    return ScanTracker(_scenario(world), fov=FOV, n_rays=RAYS, **params)
 
 
 def test_a_walker_is_tracked_at_its_centre_radius_and_velocity() -> None:
@@ -43,7 +46,15 @@ def test_a_walker_is_tracked_at_its_centre_radius_and_velocity() -> None:
     assert math.hypot(cx - 5.6, cy - 10.2) < 0.01
     assert math.hypot(vx - 0.6, vy + 0.8) < 0.05
     assert rad == pytest.approx(0.3 + t.pad, abs=0.01)
-    assert growth == t.growth
+    assert growth == t.growth == ScanTracker.defaults()["growth"]
+    # With growth=None, from the track's covariance: two velocity deviations.
+    tc = ScanTracker(_scenario(w), None, fov=FOV, n_rays=RAYS)
+    for k in range(11):
+        c = (5.0 + 0.06 * k, 11.0 - 0.08 * k)
+        discs = tc.update(pose, _scene_scan(w, pose, [aahp.Circle(*c, 0.3)]), FOV, 0.1 * k)
+    sigma_v = tc.tracks()[0, 5]
+    assert discs[0, 5] == pytest.approx(tc.growth_sigma * sigma_v)
+    assert 0.1 < discs[0, 5] < 0.8
 
 
 def test_two_walkers_passing_close_keep_their_own_tracks() -> None:
@@ -66,18 +77,21 @@ def test_a_box_the_map_does_not_know_stops_being_tracked_once_it_has_settled() -
     w = aahp.World(size=(20.0, 20.0))
     t = _tracker(w)
     box = aahp.Rect(5.0, 9.0, 6.0, 11.0)
-    counts = []
+    counts, discs = [], []
     pose = (2.0, 10.0, 0.0)  # the robot waits in front of it
     for k in range(26):
-        counts.append(len(t.update(pose, _scene_scan(w, pose, [box]), FOV, 0.1 * k)))
-    assert counts[0] == 1  # first seen: a track (it might be moving)
+        discs.append(len(t.update(pose, _scene_scan(w, pose, [box]), FOV, 0.1 * k)))
+        counts.append(len(t.tracks()))
+    assert counts[0] == discs[0] == 1  # first seen: a track, unknown (it might be moving): a disc
+    assert discs[5] == 0  # seen standing for half a second: static, no disc
     # Hit in the same cells for `settle` s, its hits are static; its track coasts `coast` s more.
     assert counts[-1] == 0
-    # Settling is off with settle=0: the box stays a (nearly still) track.
-    t0 = dataclasses.replace(_tracker(w), settle=0.0)
+    # Settling is off with settle=0: the box stays a track, static (no disc).
+    t0 = _tracker(w, settle=0.0)
     for k in range(26):
-        discs = t0.update(pose, _scene_scan(w, pose, [box]), FOV, 0.1 * k)
-    assert len(discs) == 1 and math.hypot(*discs[0, 2:4]) < 0.2
+        discs_0 = t0.update(pose, _scene_scan(w, pose, [box]), FOV, 0.1 * k)
+    tracks = t0.tracks()
+    assert len(discs_0) == 0 and len(tracks) == 1 and tracks[0, 9] == 1.0
 
 
 def test_a_walker_turning_round_is_re_learnt_within_half_a_second() -> None:
@@ -142,10 +156,11 @@ def test_bad_track_growth_is_a_scenario_error(bad) -> None:
 
 
 def test_dodging_walkers_in_view_is_waiting_not_a_loop() -> None:
-    # The shipped corridor: the robot waits in front of a box beside a walker's line for over a
-    # minute. Counting those entries, the paper's loop rule ends the episode; by default it gets
-    # through.
-    sc = aahp.scenario("corridor_crossing")
+    # Corridor seed 6: the robot waits among walkers for over a minute. Counting those entries,
+    # the paper's loop rule ends the episode; by default it gets through. (The shipped corridor,
+    # seed 0, was this case until the tracker stopped taking static clusters for movers: its
+    # robot no longer waits there.)
+    sc = corridor_crossing(6, sensing="scan")
     waited = aahp.simulate(sc, "aahp")
     counted = aahp.simulate(dataclasses.replace(sc, traffic_loops=True), "aahp")
     assert waited.outcome == "reached"
@@ -179,3 +194,27 @@ def test_recovery_auto_rotates_only_among_movers() -> None:
     assert sum(r.outcome == "stuck" for r in none) >= 3
     assert sum(r.outcome == "reached" for r in recovering) > sum(r.outcome == "reached" for r in none)
     assert all(r.recoveries == 0 for r in none)
+
+
+def test_bad_scans_are_errors_of_the_binding_not_crashes() -> None:
+    w = aahp.World(size=(20.0, 20.0))
+    t = _tracker(w)
+    r = np.full(RAYS, 3.0)
+    r[7] = np.nan
+    with pytest.raises(_aahp.InvalidValueError, match="NaN"):
+        t.observe((2.0, 10.0, 0.0), r, FOV, 0.0)
+    with pytest.raises(_aahp.ShapeError):
+        t.observe((2.0, 10.0, 0.0), np.full(RAYS - 1, 3.0), FOV, 0.0)
+    with pytest.raises(_aahp.UnknownMethodError, match="speed"):
+        _tracker(w, speed=1.0)
+    with pytest.raises(_aahp.InvalidValueError, match="noise"):
+        _tracker(w, noise=-1.0)
+    sc = aahp.Scenario.for_robot(w, (2.0, 10.0, 0.0), (18.0, 10.0), radius=0.25, lidar_range=5.0,
+                                 sensing="scan", replan="blocked")
+    from aahp.replan import Replanner
+
+    rp = Replanner(sc)
+    with pytest.raises(_aahp.ShapeError):
+        rp.observe((2.0, 10.0, 0.0), np.full(10, 3.0), sc.lidar[0], 0.0)
+    with pytest.raises(_aahp.InvalidValueError):
+        rp.blocked(np.array([[0.0, 0.0], [np.nan, 1.0]]), (0.0, 0.0), np.ones((1, 4)))
