@@ -193,6 +193,80 @@ def moving_distance(
     """Smallest distance between a point moving ``a -> b`` and ``shape`` translating meanwhile."""
 _CostArgs = tuple[float, float, float, bool]
 
+# ---- nav: perception and memory -----------------------------------------------------------------
+
+@final
+class Perception:
+    """The moving-obstacle tracker on a map (the core's ``nav::Perception``)."""
+
+    def __new__(
+        cls,
+        world: WorldCore,
+        angle_min: float,
+        angle_increment: float,
+        n_rays: int,
+        range_max: float,
+        params: dict[str, float] | None = None,
+    ) -> Perception: ...
+    @staticmethod
+    def defaults() -> dict[str, float | None]:
+        """The core's default parameters (``growth`` ``None``: from the covariance)."""
+    @property
+    def params(self) -> dict[str, float | None]:
+        """The parameters in effect."""
+    def observe(self, pose: tuple[float, float, float], ranges: npt.NDArray[np.float64], t: float) -> None:
+        """Take one scan at time ``t`` from ``pose``."""
+    def update(
+        self, pose: tuple[float, float, float], ranges: npt.NDArray[np.float64], t: float
+    ) -> npt.NDArray[np.float64]:
+        """Take the scan of a decision; the moving and unknown tracks as discs ``(k, 6)``."""
+    def moving_discs(self) -> npt.NDArray[np.float64]:
+        """The moving and unknown tracks as discs ``(k, 6)``."""
+    def tracks(self) -> npt.NDArray[np.float64]:
+        """Every track ``(k, 10)``: ``cx, cy, vx, vy, radius, sigma_v, velocity_chi2,
+        displacement_chi2, moving, static``."""
+    def reset(self) -> None:
+        """Forget every track."""
+
+@final
+class Memory:
+    """The memory of sensed obstacles on a map (the core's ``nav::Memory``)."""
+
+    def __new__(
+        cls,
+        world: WorldCore,
+        angle_min: float,
+        angle_increment: float,
+        n_rays: int,
+        range_max: float,
+        resolution: float,
+        origin: tuple[float, float],
+        tolerance: float,
+        link: float,
+        reach: float,
+        lookahead: float,
+        memory: float,
+    ) -> Memory: ...
+    def observe(
+        self, pose: tuple[float, float, float], ranges: npt.NDArray[np.float64], t: float
+    ) -> npt.NDArray[np.float64]:
+        """Record one scan's unexplained hits at ``t``; the chords ``(k, 4)``."""
+    def blocked(
+        self, path: npt.NDArray[np.float64], pos: tuple[float, float], chords: npt.NDArray[np.float64]
+    ) -> bool:
+        """Whether the path ``(M, 2)`` ahead of ``pos`` passes within reach of the chords."""
+    def forget(self, t: float) -> None:
+        """Drop the cells not seen for ``memory`` s before ``t``."""
+    def cells(self) -> npt.NDArray[np.int64]:
+        """The remembered cells ``(k, 2)`` of ``(i, j)``, sorted."""
+    def restart_path(self) -> None:
+        """Start the path progress again (after a replan)."""
+
+def wall_images(
+    world: WorldCore, movers: npt.NDArray[np.float64], horizon: float, min_cos: float = 0.2
+) -> npt.NDArray[np.float64]:
+    """The discs plus their mirror images in the mapped walls their courses meet, ``(m, 6)``."""
+
 @final
 class Planner:
     """The per-step decision core of one planner in one world (built by ``aahp.planners``).

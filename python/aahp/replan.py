@@ -73,7 +73,7 @@ class Replanner:
         rays closer than the robot's diameter."""
         if abs(float(fov) - self._fov) > 1e-12:
             raise _aahp.ShapeError(f"fov {fov} differs from the scenario's lidar ({self._fov})")
-        return self._core.observe(tuple(map(float, pose)), np.ascontiguousarray(ranges, dtype=np.float64), float(t))
+        return self._core.observe((float(pose[0]), float(pose[1]), float(pose[2])), np.ascontiguousarray(ranges, dtype=np.float64), float(t))
 
     def blocked(self, path: np.ndarray, pos: tuple[float, float], seen: np.ndarray) -> bool:
         """Whether the path ahead (within the lidar range) passes within ``r + margin`` of the

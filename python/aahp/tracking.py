@@ -48,6 +48,10 @@ def exact_discs(scenario: Any, t: float, dt: float) -> np.ndarray:
     return np.asarray(out, dtype=np.float64).reshape(-1, 5)
 
 
+def _pose(pose: Any) -> tuple[float, float, float]:
+    return (float(pose[0]), float(pose[1]), float(pose[2]))
+
+
 #: "Not given": the core's default applies.
 _CORE_DEFAULT: Any = object()
 
@@ -128,12 +132,12 @@ class ScanTracker:
     def observe(self, pose: tuple[float, float, float], ranges: np.ndarray, fov: float, t: float) -> None:
         """Take one scan at time ``t`` (s) from ``pose``."""
         self._check(fov)
-        self._core.observe(tuple(map(float, pose)), np.ascontiguousarray(ranges, dtype=np.float64), float(t))
+        self._core.observe(_pose(pose), np.ascontiguousarray(ranges, dtype=np.float64), float(t))
 
     def update(self, pose: tuple[float, float, float], ranges: np.ndarray, fov: float, t: float) -> np.ndarray:
         """Take the scan of a decision and return the moving tracks as discs ``(k, 6)``."""
         self._check(fov)
-        return self._core.update(tuple(map(float, pose)), np.ascontiguousarray(ranges, dtype=np.float64), float(t))
+        return self._core.update(_pose(pose), np.ascontiguousarray(ranges, dtype=np.float64), float(t))
 
     def tracks(self) -> np.ndarray:
         """Every track ``(k, 10)``: ``cx, cy, vx, vy, radius, sigma_v, velocity_chi2,

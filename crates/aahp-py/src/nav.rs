@@ -111,7 +111,7 @@ impl PyPerception {
             .py()
     }
 
-    /// Take the scan of a decision; the moving tracks as discs `(k, 6)`.
+    /// Take the scan of a decision; the tracks that are not static as discs `(k, 6)`.
     fn update<'py>(
         &mut self,
         py: Python<'py>,
@@ -127,7 +127,7 @@ impl PyPerception {
         Ok(disc_array(py, &d))
     }
 
-    /// The moving tracks as discs `(k, 6)`.
+    /// The tracks that are not static (moving or unknown) as discs `(k, 6)`.
     fn moving_discs<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         disc_array(py, &self.inner.moving_discs())
     }

@@ -350,11 +350,13 @@ struct Cluster {
 /// a track re-learn its velocity; an unmatched track is kept for `coast` s.
 ///
 /// **Static or moving** (issue 16). A track is *moving* only when its velocity is significant
-/// against its own covariance (`v^T P_vv^-1 v > moving_chi2`, at least `min_speed`). Only moving
-/// tracks become [`MovingDisc`]s ([`Perception::moving_discs`]): a static cluster is already an
-/// obstacle in the scan the planner decides on, and a disc for it (growing over the prediction)
-/// only closes gaps that are open. A disc's growth is `growth_sigma` velocity deviations
-/// ([`TrackerConfig::growth`]).
+/// against its own covariance (`v^T P_vv^-1 v > moving_chi2`, at least `min_speed`) and it has
+/// gone somewhere ([`Track::displacement_chi2`]); *unknown* while it is too young to tell
+/// (`min_hits` scans since it started or last re-learnt its velocity); *static*
+/// otherwise. Static tracks give no [`MovingDisc`] ([`Perception::moving_discs`]): a static
+/// cluster is already an obstacle in the scan the planner decides on, and a disc for it
+/// (growing over the prediction) only closes gaps that are open (the tracker before issue 16
+/// gave every track a disc). A disc's growth is [`TrackerConfig::growth`].
 ///
 /// # Example
 /// ```
@@ -532,8 +534,9 @@ impl Perception {
         Ok(())
     }
 
-    /// The moving tracks as discs: centre and velocity of the track, radius plus `pad`, and the
-    /// growth of [`TrackerConfig::growth`]. Static tracks give none.
+    /// The tracks that are not static, as discs: moving ones, and unknown ones (too young to
+    /// tell, [`TrackerConfig::min_hits`]): centre and velocity of the track, radius plus `pad`,
+    /// and the growth of [`TrackerConfig::growth`]. Static tracks give none.
     pub fn moving_discs(&self) -> Vec<MovingDisc> {
         let c = &self.config;
         self.tracks
