@@ -46,12 +46,14 @@ def _run(args: tuple[int, str]) -> tuple[str, int, float, int]:
 
 
 def _profile(seeds: range, predict: str) -> str:
-    """Share of the step spent in the tracker and in blocked() (wrapping the Python entry points)."""
+    """Seconds of the episodes' loops spent in the tracker (``ScanTracker.observe`` between
+    decisions and ``update`` at them) and in the replanner's ``observe`` and ``blocked()``,
+    timed by wrapping the Python entry points."""
     from aahp import replan, tracking
 
     spent: dict[str, float] = collections.defaultdict(float)
 
-    def timed(cls: type, name: str) -> None:
+    def timed(cls: type, name: str, key: str) -> None:
         f = getattr(cls, name)
 
         def g(self, *a, **k):  # type: ignore[no-untyped-def]
@@ -59,20 +61,23 @@ def _profile(seeds: range, predict: str) -> str:
             try:
                 return f(self, *a, **k)
             finally:
-                spent[name] += time.perf_counter() - t0
+                spent[key] += time.perf_counter() - t0
 
         setattr(cls, name, g)
 
-    for cls, name in ((tracking.ScanTracker, "observe"), (replan.Replanner, "observe"), (replan.Replanner, "blocked")):
-        timed(cls, name)
+    timed(tracking.ScanTracker, "observe", "tracker")
+    timed(tracking.ScanTracker, "update", "tracker")
+    timed(replan.Replanner, "observe", "memory observe")
+    timed(replan.Replanner, "blocked", "blocked")
     loop = 0.0
+    steps: list[float] = []
     for s in seeds:
         res = aahp.simulate(poles(s, predict=predict), "aahp")
         loop += res.time_per_step * max(res.steps, 1)
-    # ScanTracker.update calls observe: observe's total is the whole tracker.
-    return (f"loop {loop:.2f} s; tracker {spent['observe'] - 0:.2f} s (tracker + memory observe), "
-            f"blocked {spent['blocked']:.2f} s ({100 * spent['blocked'] / loop:.0f}%), "
-            f"observe calls {100 * spent['observe'] / loop:.0f}%")
+        steps.append(res.time_per_step)
+    parts = ", ".join(f"{k} {v:.2f} s ({100 * v / loop:.0f}%)" for k, v in sorted(spent.items()))
+    return (f"pole field seeds {seeds.start}-{seeds.stop - 1}, predict={predict}: loop {loop:.2f} s, "
+            f"median time_per_step {1e3 * statistics.median(steps):.1f} ms; {parts}")
 
 
 def main() -> None:
