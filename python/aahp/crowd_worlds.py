@@ -205,7 +205,18 @@ def crowd_rooms(seed: int, n_humans: int = 5, policy: str = "orca", sees_robot: 
     (5, 'orca')
     """
     _check("crowd_rooms", n_humans, policy, sees_robot, sensing)
-    base, path = _rosmap_problem(seed, data_dir)
+    # A problem whose map cannot hold the crowd (the 5 m TurtleBot3 sandbox, for 5 humans 0.8 m
+    # apart, 2-15 m from their goals) gives way to the next problem drawn from the same seed.
+    for k in range(8):
+        base, path = _rosmap_problem(seed if k == 0 else 1_000_000 + 8 * seed + k, data_dir)
+        sc = _crowd_on(base, path, seed, n_humans, policy, sees_robot, sensing)
+        if sc is not None:
+            return sc
+    raise _aahp.ScenarioError(f"crowd_rooms: no valid layout for seed {seed}")
+
+
+def _crowd_on(base: Scenario, path: str, seed: int, n_humans: int, policy: str, sees_robot: bool,
+              sensing: str) -> Scenario | None:
     world = base.world
     ref = np.asarray(base.reference_path().path)
     for attempt in range(100):
@@ -239,7 +250,7 @@ def crowd_rooms(seed: int, n_humans: int = 5, policy: str = "orca", sees_robot: 
                                        description=f"{base.description}; {n_humans} {policy} humans")
         except _aahp.ScenarioError:
             continue  # a human starts on the robot
-    raise _aahp.ScenarioError(f"crowd_rooms: no valid layout for seed {seed}")
+    return None
 
 
 register_kind("circle_crossing", lambda seed, **kw: circle_crossing(seed, **kw), replace=True)

@@ -25,6 +25,7 @@ the navigator".
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -213,6 +214,7 @@ class Navigator:
         self.tracker = ScanTracker(sc, growth=sc.track_growth) if predicting else None
         self.replanner = Replanner(sc) if sc.replan == "blocked" and self.reference is not None else None
         self.current_reference = self.reference
+        self._geometry = (float(sc.lidar[0]), int(sc.lidar[1]))
         self.horizon = self.step_time + sc.dwell
         self.ticks = 0
 
@@ -283,10 +285,27 @@ class Navigator:
             angle_increment=abs(scan.angle_increment), range_max=scan.range_max, movers=discs,
         )
 
+    def _fit(self, fov: float, n: int) -> None:
+        """Tracker and memory for scans of ``n`` rays over ``fov`` (a robot's lidar need not be
+        the scenario's: they are rebuilt for the scans the navigator is given)."""
+        if self._geometry == (fov, n):
+            return
+        self._geometry = (fov, n)
+        sc = self.scenario
+        if (fov, n) != tuple(sc.lidar):
+            sc = dataclasses.replace(sc, lidar_fov=fov, lidar_rays=n)
+        if self.tracker is not None:
+            self.tracker = ScanTracker(sc, growth=sc.track_growth)
+        if self.replanner is not None:
+            replans = self.replanner.replans
+            self.replanner = Replanner(sc)
+            self.replanner.replans = replans
+
     def perceive(self, t: float, pose: tuple[float, float, float], ranges: np.ndarray, fov: float) -> np.ndarray | None:
         """Perception and memory for one scan (``pose``: the scan's centre ray along the
         heading): the tracked moving discs (with wall images), and a re-planned reference path
         when the current one is blocked by what the scans have seen."""
+        self._fit(float(fov), int(len(ranges)))
         if self.replanner is not None and self.current_reference is not None:
             seen = self.replanner.observe(pose, ranges, fov, t)
             if self.replanner.blocked(self.current_reference, pose[:2], seen):

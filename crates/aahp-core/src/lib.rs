@@ -11,7 +11,9 @@
 //! - [`planner`]: the per-step decisions of AHP, AAHP and APF;
 //! - [`motion`]: unicycle kinematics under speed and acceleration limits, and the tracking law;
 //! - [`navigator`]: the robot side of an episode, one call per control tick;
-//! - [`crowd`]: reactive walkers (ORCA, social force) stepped in time.
+//! - [`crowd`]: reactive walkers (ORCA, social force) stepped in time;
+//! - [`perception`]: the robot side beyond one decision: the moving-obstacle tracker and the
+//!   memory of sensed obstacles.
 //!
 //! Units are metres and radians everywhere; angles are wrapped to (-pi, pi]. Grid arrays are
 //! indexed `[row, col]`, row-major. Objectives are always in the order (distance, rotation, safety).
@@ -25,6 +27,7 @@ pub mod error;
 pub mod grid;
 pub mod motion;
 pub mod navigator;
+pub mod perception;
 pub mod planner;
 pub mod world;
 

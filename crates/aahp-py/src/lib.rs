@@ -11,6 +11,7 @@ mod errors;
 mod grid;
 mod motion;
 mod navigator;
+mod perception;
 mod planner;
 mod scene;
 mod world;
@@ -27,5 +28,6 @@ fn _aahp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     planner::register(m)?;
     scene::register(m)?;
     crowd::register(m)?;
+    perception::register(m)?;
     Ok(())
 }
