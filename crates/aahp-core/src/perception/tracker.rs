@@ -536,7 +536,10 @@ impl Perception {
 
     /// The tracks that are not static, as discs: moving ones, and unknown ones (too young to
     /// tell, [`TrackerConfig::min_hits`]): centre and velocity of the track, radius plus `pad`,
-    /// and the growth of [`TrackerConfig::growth`]. Static tracks give none.
+    /// and the growth of [`TrackerConfig::growth`] for moving tracks and unknown ones whose
+    /// estimated speed is at least `min_speed`; an unknown track estimated standing does not
+    /// grow (a pole reappearing from behind another would otherwise close the gap beside it:
+    /// pole fields, seeds 1000-1199, 189 -> 198 of 200 reached). Static tracks give none.
     pub fn moving_discs(&self) -> Vec<MovingDisc> {
         let c = &self.config;
         self.tracks
@@ -546,9 +549,15 @@ impl Perception {
                 center: tr.position(),
                 velocity: tr.velocity(),
                 radius: tr.radius + c.pad,
-                growth: c
-                    .growth
-                    .unwrap_or_else(|| (c.growth_sigma * tr.sigma_v()).min(c.max_growth)),
+                growth: if tr.is_moving() || {
+                    let v = tr.velocity();
+                    v[0].hypot(v[1]) >= c.min_speed
+                } {
+                    c.growth
+                        .unwrap_or_else(|| (c.growth_sigma * tr.sigma_v()).min(c.max_growth))
+                } else {
+                    0.0
+                },
             })
             .collect()
     }
