@@ -13,6 +13,8 @@ Examples::
     aahp report runs.parquet                        # the claims as rates over the maps, medians per planner
     aahp plot study runs.parquet --out study.png
     aahp plot maps --kind corridors --out corridors.png
+    aahp ros sim --scenario factory_workers        # ROS 2 (aahp[ros]): the simulated world ...
+    aahp ros planner --params planner.yaml          # ... and the planner node (docs/ros.md)
 """
 
 from __future__ import annotations
@@ -154,7 +156,52 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--seed", type=int, default=0, help="for 'maps': first seed (default: %(default)s)")
     pl.add_argument("--maps", type=int, default=6, help="for 'maps': how many (default: %(default)s)")
     pl.add_argument("--out", "-o", required=True, metavar="FILE", help="output image file")
+
+    ros = sub.add_parser("ros", help="ROS 2 nodes (needs aahp[ros]): the planner and a simulated world",
+                         description="ROS 2 nodes; arguments from --ros-args on go to ROS (remapping, parameters). "
+                         "See docs/ros.md.")
+    rsub = ros.add_subparsers(dest="ros_command", metavar="NODE", required=True)
+    rp_ = rsub.add_parser("planner", help="node aahp_planner: /scan, /odom, /goal_pose, (/map, /plan) -> /cmd_vel, /local_plan")
+    rp_.add_argument("--params", metavar="FILE", help="a ROS parameter file (aahp_planner: ros__parameters: {...})")
+    rs = rsub.add_parser("sim", help="node aahp_sim: /cmd_vel -> /scan, /odom, /map, /clock")
+    rs.add_argument("--scenario", "-s", required=True, metavar="NAME|FILE",
+                    help="a shipped scenario, a random one by name (e.g. rosmap_walkers-0003) or a TOML file")
+    rs.add_argument("--rate", type=float, default=1.0, help="times real time (default: %(default)s)")
+    rs.add_argument("--lockstep", action="store_true", help="advance each period as soon as the planner answered "
+                    "(planner on use_sim_time; deterministic and as fast as both can go)")
+    rs.add_argument("--lockstep-timeout", type=float, default=0.5, help="wall seconds to wait for a command in lockstep (default: %(default)s)")
+    rs.add_argument("--map-resolution", type=float, default=0.05, help="cell size (m) of /map for a world of shapes (default: %(default)s)")
+    rs.add_argument("--duration", type=float, default=None, help="stop after this many simulated seconds")
+    rs.add_argument("--write-params", metavar="FILE", help="write the planner parameter file of this scenario's robot and exit")
     return p
+
+
+def _ros(args: argparse.Namespace, ros_args: list[str]) -> int:
+    from aahp import ros
+
+    if args.ros_command == "sim":
+        sc = ros.find_scenario(args.scenario)
+        if args.write_params:
+            Path(args.write_params).write_text(ros.params_yaml(ros.planner_params(sc)), encoding="utf-8")
+            print(f"wrote {args.write_params}")
+            return 0
+        if not (args.rate > 0 and math.isfinite(args.rate)):
+            raise _aahp.InvalidValueError(f"--rate must be a positive number, got {args.rate}")
+        try:
+            from aahp.ros import sim_node
+        except ImportError as e:
+            raise ImportError(f'aahp ros needs ROS 2 for Python: pip install "aahp[ros]" ({e})') from None
+        return sim_node.main(sc, ["aahp_sim", *ros_args], rate=args.rate, lockstep=args.lockstep,
+                             lockstep_timeout=args.lockstep_timeout, map_resolution=args.map_resolution,
+                             duration=args.duration)
+    try:
+        from aahp.ros import planner_node
+    except ImportError as e:
+        raise ImportError(f'aahp ros needs ROS 2 for Python: pip install "aahp[ros]" ({e})') from None
+    extra = ["--ros-args", "--params-file", str(args.params)] if args.params else []
+    if args.params and not Path(args.params).is_file():
+        raise _aahp.InvalidValueError(f"--params {args.params}: no such file")
+    return planner_node.main(["aahp_planner", *ros_args, *extra])
 
 
 def _executor(args: argparse.Namespace) -> tuple[Any, Any]:
@@ -208,11 +255,18 @@ def _save(fig: object, path: str) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``aahp`` console script; returns the exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ros_args: list[str] = []
+    if "--ros-args" in argv:  # the rest is ROS's (remapping, parameters)
+        i = argv.index("--ros-args")
+        argv, ros_args = argv[:i], argv[i:]
     args = _parser().parse_args(argv)
     if args.command is None:
         _parser().print_help()
         return 0
     try:
+        if args.command == "ros":
+            return _ros(args, ros_args)
         if args.command == "sweep":
             return _sweep(args)
         if args.command == "report":

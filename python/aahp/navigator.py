@@ -48,6 +48,9 @@ REDECIDE = 0.5
 #: larger (giving way to the robot's own clearance): the arc the base drives leaves the chord
 #: the planner checked.
 TRACKING_MARGIN = 0.1
+#: Relative slack of the "at most one turn" check of a scan: ``sensor_msgs/LaserScan`` carries its
+#: angles as float32, and a full turn of 360 rays ``2 pi / 359`` apart is 2 pi + 3e-7 rad there.
+FAN_SLACK = 1e-6
 
 
 @dataclass(frozen=True)
@@ -87,7 +90,7 @@ class LaserScan:
             raise _aahp.InvalidValueError(
                 f"LaserScan: need 0 <= range_min < range_max, got {self.range_min!r}, {self.range_max!r}"
             )
-        if r.size > 1 and (self.angle_increment == 0 or abs(self.angle_increment) * (r.size - 1) > 2 * math.pi + 1e-9):
+        if r.size > 1 and (self.angle_increment == 0 or abs(self.angle_increment) * (r.size - 1) > 2 * math.pi * (1 + FAN_SLACK)):
             raise _aahp.InvalidValueError(
                 f"LaserScan: {r.size} rays {self.angle_increment!r} rad apart do not fit in one turn"
             )
@@ -169,6 +172,10 @@ class Navigator:
         reference path is planned on (map-less: a Scenario whose world has no obstacles).
     planner : str or Planner
         As :func:`aahp.simulate`.
+    path : array_like (M, 2), optional
+        A global plan to follow instead of the planner's own A* path on the scenario's map (for
+        example Nav2's ``/plan``), for the planners that follow a reference path (AAHP, the A*
+        baselines); ignored by the others. :meth:`follow` replaces it later.
 
     Notes
     -----
@@ -176,13 +183,14 @@ class Navigator:
     robot); :func:`aahp.simulate` with ``sensing="world"`` gives it the exact world instead.
     """
 
-    def __init__(self, scenario: Scenario, planner: str | Planner = "aahp") -> None:
+    def __init__(self, scenario: Scenario, planner: str | Planner = "aahp", path: Any = None) -> None:
         if not isinstance(scenario, Scenario):
             raise _aahp.ScenarioError(f"scenario: expected an aahp.Scenario, got {type(scenario).__name__}")
         sc = scenario
         self.scenario = sc
         self.planner = _resolve(planner)
-        self.reference = self.planner.reference_path(sc)
+        follows = self.planner.uses_astar
+        self.reference = _path(path) if path is not None and follows else self.planner.reference_path(sc)
         self._planner_core = self.planner.build(sc, self.reference)
         self.is_apf = isinstance(self.planner, APF)
         self.step_time = sc.step / sc.robot_speed
@@ -219,6 +227,21 @@ class Navigator:
     def recoveries(self) -> int:
         """Recoveries so far (moves all round, evasive moves, turns in place)."""
         return int(self._core.recoveries)
+
+    def follow(self, path: Any) -> None:
+        """Follow ``path`` (M, 2), a new global plan, from the next tick on (no effect for a
+        planner that follows no reference path).
+
+        Raises
+        ------
+        ShapeError
+            For anything but a finite (M, 2) array with M >= 1.
+        """
+        ref = _path(path)
+        if self.current_reference is None:
+            return
+        self._core.set_reference(ref)
+        self.current_reference = ref
 
     def imaged(self, discs: np.ndarray | None) -> np.ndarray | None:
         """Moving discs plus their mirror images in the mapped walls their course meets
@@ -307,6 +330,16 @@ class Navigator:
         """The planner's last decision: candidates, feasibility, objectives, local winners,
         reference point, global objectives (as ``_aahp.Planner.last_decision``)."""
         return tuple(self._core.last_decision())
+
+
+def _path(p: Any) -> np.ndarray:
+    try:
+        ref = np.array(p, dtype=np.float64, order="C")
+    except (TypeError, ValueError):
+        raise _aahp.ShapeError(f"path: expected an (M, 2) array of points, got {p!r}") from None
+    if ref.ndim != 2 or ref.shape[1] != 2 or len(ref) == 0 or not np.isfinite(ref).all():
+        raise _aahp.ShapeError(f"path: expected a finite (M, 2) array with M >= 1, got shape {ref.shape}")
+    return ref
 
 
 def _pose(p: Any) -> tuple[float, float, float]:

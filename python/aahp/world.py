@@ -382,12 +382,41 @@ class World:
         from aahp import maps
 
         m = maps.read_ros_map(yaml_path)
-        blocked = maps.occupancy_to_blocked(m.occupancy, unknown=unknown, lethal=lethal)
-        k = maps.quarter_turns(m.origin[2])
+        return cls.from_occupancy(m.occupancy, m.resolution, m.origin, unknown=unknown, lethal=lethal)
+
+    @classmethod
+    def from_occupancy(
+        cls,
+        occupancy: Any,
+        resolution: float,
+        origin: tuple[float, float, float] | Any = (0.0, 0.0, 0.0),
+        unknown: str = "occupied",
+        lethal: int = 100,
+    ) -> World:
+        """A world from an occupancy array in the ``nav_msgs/OccupancyGrid`` convention.
+
+        ``occupancy`` is an integer ``(rows, cols)`` array, row 0 at the bottom (the grid's
+        ``data`` reshaped to ``(height, width)``), values -1 (unknown) or 0-100; ``origin`` is
+        ``(x, y, yaw)``, the pose of the lower-left corner of cell (0, 0). Cells of value
+        ``>= lethal`` are obstacles, unknown ones too unless ``unknown="free"``; any yaw is
+        accepted, as in :meth:`from_ros_map`.
+
+        >>> w = World.from_occupancy(np.array([[0, 100], [0, 0]], np.int8), 0.5, (1.0, 0.0, 0.0))
+        >>> w.bounds, w.clearance((1.75, 0.25)) == 0.0
+        ((1.0, 0.0, 2.0, 1.0), True)
+        """
+        from aahp import maps
+
+        res = _real(resolution, "resolution")
+        o = _vec3(origin, "origin")
+        blocked = maps.occupancy_to_blocked(occupancy, unknown=unknown, lethal=lethal)
+        if blocked.ndim != 2:
+            raise _aahp.ShapeError(f"occupancy must be 2-D (rows, cols), got shape {blocked.shape}")
+        k = maps.quarter_turns(o[2])
         if k is not None:
-            grid, corner = maps.turn_grid(blocked, m.resolution, m.origin[:2], k)
-            return cls.from_grid(grid, m.resolution, corner)
-        size, corner, obstacles = maps.rotated_obstacles(blocked, m.resolution, m.origin)
+            grid, corner = maps.turn_grid(blocked, res, o[:2], k)
+            return cls.from_grid(grid, res, corner)
+        size, corner, obstacles = maps.rotated_obstacles(blocked, res, o)
         return cls._wrap(_aahp.WorldCore(size, corner, obstacles), None)
 
     @classmethod
