@@ -332,7 +332,10 @@ def main(args: list[str] | None = None) -> int:
         spin_until_signal(node)
         node.publish_cmd(0.0, 0.0)  # zero velocity on shutdown
         node.publish_status("idle", "shutdown")
-        time.sleep(0.05)  # let the last messages leave
+        from rclpy.duration import Duration  # type: ignore[import-untyped]
+
+        for pub in (node.cmd_pub, node.status_pub):  # let the last messages reach the base
+            pub.wait_for_all_acked(Duration(seconds=1.0))
     finally:
         node.destroy_node()
         if rclpy.ok():
