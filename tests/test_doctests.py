@@ -24,7 +24,11 @@ NO_EXAMPLES = {
     "aahp._aahp": "the compiled binding; its Python-facing wrappers carry the examples",
     "aahp.cli": "the command line; tests/test_cli.py runs its commands",
     "aahp.plotting": "figures; tests/test_plotting.py draws them",
+    "aahp.ros.planner_node": "a ROS 2 node; tests/test_ros.py runs it over DDS",
+    "aahp.ros.sim_node": "a ROS 2 node; tests/test_ros.py runs it over DDS",
 }
+#: Modules that need the extra aahp[ros] (rclpy).
+NEEDS_ROS = {"aahp.ros.planner_node", "aahp.ros.sim_node"}
 
 
 def package_modules() -> list[str]:
@@ -45,6 +49,8 @@ def test_every_module_is_enumerated() -> None:
 
 @pytest.mark.parametrize("name", MODULES)
 def test_docstring_examples(name: str) -> None:
+    if name in NEEDS_ROS:
+        pytest.importorskip("rclpy")
     module = importlib.import_module(name)
     finder = doctest.DocTestFinder(exclude_empty=True)
     runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)

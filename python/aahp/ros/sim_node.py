@@ -71,7 +71,7 @@ class SimNode(Node):  # type: ignore[misc]
         self.clock_pub = self.create_publisher(Clock, "/clock", 10)
         self.map_pub = self.create_publisher(OccupancyGrid, "/map", latched)
         self.contact_pub = self.create_publisher(String, CONTACTS_TOPIC, QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
-        stamped = self.declare_parameter("cmd_vel_stamped", False).value
+        stamped: bool = bool(self.declare_parameter("cmd_vel_stamped", False).value)
         self.create_subscription(TwistStamped if stamped else Twist, "/cmd_vel", self.on_cmd, reliable)
         self.publish_map(map_resolution)
 
