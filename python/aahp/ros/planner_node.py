@@ -101,6 +101,7 @@ class PlannerNode(Node):  # type: ignore[misc]
         self.goal: tuple[float, float] | None = None
         self.nav: Navigator | None = None
         self.last_t = -math.inf
+        self.scanned = False
         self.last: dict[str, Any] = {}
         self.timer = self.create_timer(1.0 / float(p["control_rate"]), self.on_tick)
         self.get_logger().info(f"aahp_planner: planner {p['planner']}, radius {p['robot_radius']} m, "
@@ -233,6 +234,7 @@ class PlannerNode(Node):  # type: ignore[misc]
             return self.stop(f"navigator: {e}")
         t2 = time.perf_counter()
         self.last_t = now
+        self.scanned = scan is not None
         self.publish_cmd(cmd.v, cmd.w)
         self.publish_local(pose, cmd)
         if cmd.status in ("reached", "stuck"):
@@ -301,7 +303,7 @@ class PlannerNode(Node):  # type: ignore[misc]
             d.update(v=cmd.v, w=cmd.w, local_goal=None if cmd.local_goal is None else list(cmd.local_goal))
         if times is not None:
             t3 = time.perf_counter()
-            d.update(nav_ms=1e3 * (times[2] - times[1]), node_ms=1e3 * (t3 - times[0]))
+            d.update(nav_ms=1e3 * (times[2] - times[1]), node_ms=1e3 * (t3 - times[0]), scan=self.scanned)
         self.last = d
         self.status_pub.publish(String(data=json.dumps(d)))
 

@@ -122,6 +122,12 @@ class SimNode(Node):  # type: ignore[misc]
 
     def publish_state(self) -> None:
         """``/odom`` (and ``/scan`` every ``scan_every`` periods), then ``/clock``."""
+        for pub, msg in self.messages():
+            pub.publish(msg)
+
+    def messages(self) -> list[tuple[Any, Any]]:
+        """This period's messages, in publishing order: ``/odom``, ``/scan`` (every
+        ``scan_every`` periods), ``/clock`` (last: it starts the planner's tick)."""
         stamp = _time_msg(self.t_ns)
         x, y, th = self.pose
         od = Odometry()
@@ -129,12 +135,14 @@ class SimNode(Node):  # type: ignore[misc]
         od.pose.pose.position.x, od.pose.pose.position.y = x, y
         od.pose.pose.orientation = quaternion_of(th)
         od.twist.twist.linear.x, od.twist.twist.angular.z = self.applied
-        self.odom_pub.publish(od)
+        out = [(self.odom_pub, od)]
         if self.k % self.scan_every == 0:
-            self.publish_scan(stamp)
-        self.clock_pub.publish(Clock(clock=stamp))
+            out.append((self.scan_pub, self.scan_msg(stamp)))
+        out.append((self.clock_pub, Clock(clock=stamp)))
+        return out
 
-    def publish_scan(self, stamp: Any) -> None:
+    def scan_msg(self, stamp: Any) -> Any:
+        """The simulated lidar's scan from the robot's pose, movers where they are now."""
         sc = self.sc
         t = self.t_ns * 1e-9
         if self.scene is not None and sc.movers:
@@ -149,7 +157,7 @@ class SimNode(Node):  # type: ignore[misc]
         msg.range_min, msg.range_max = 0.0, float(sc.sensor_range)
         msg.scan_time = 1.0 / sc.scan_rate
         msg.ranges = r.astype(np.float32).tolist()
-        self.scan_pub.publish(msg)
+        return msg
 
     def run(self, rate: float = 1.0, lockstep: bool = False, lockstep_timeout: float = 0.5,
             stop: Any = None, duration: float | None = None) -> None:
