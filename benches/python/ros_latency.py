@@ -120,6 +120,10 @@ def episode(name: str, domain: int, limit: float) -> dict:
                    nav_ms=statistics.median(s["nav_ms"] for s in ticks),
                    node_ms=statistics.median(s["node_ms"] for s in ticks), ticks=len(ticks))
         out["overhead_scan_ms"] = out["roundtrip_scan_ms"] - out["nav_scan_ms"]
+        # The node's own work on a scan tick: converting the scan, the tick callback around
+        # Navigator.tick (publishing /cmd_vel, /local_plan, /aahp/status included).
+        own = [s["scan_ms"] + s["node_ms"] - s["nav_ms"] for s in ticks if s.get("scan")]
+        out["node_own_scan_ms"] = statistics.median(own)
     return out
 
 

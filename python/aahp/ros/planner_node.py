@@ -102,6 +102,7 @@ class PlannerNode(Node):  # type: ignore[misc]
         self.nav: Navigator | None = None
         self.last_t = -math.inf
         self.scanned = False
+        self.scan_ms = 0.0              # converting the latest scan (ms, wall time)
         self.last: dict[str, Any] = {}
         self.timer = self.create_timer(1.0 / float(p["control_rate"]), self.on_tick)
         self.get_logger().info(f"aahp_planner: planner {p['planner']}, radius {p['robot_radius']} m, "
@@ -116,11 +117,13 @@ class PlannerNode(Node):  # type: ignore[misc]
         return frame in ("", self.frame)
 
     def on_scan(self, msg: Any) -> None:
+        t0 = time.perf_counter()
         try:
             self.scan = convert.laser_scan(msg)
         except _aahp.AahpError as e:
             self.scan_fault = f"scan rejected: {e}"
             return
+        self.scan_ms = 1e3 * (time.perf_counter() - t0)
         self.scan_fault = ""
         self.scan_new = True
         self.scan_t = self.now()
@@ -303,7 +306,8 @@ class PlannerNode(Node):  # type: ignore[misc]
             d.update(v=cmd.v, w=cmd.w, local_goal=None if cmd.local_goal is None else list(cmd.local_goal))
         if times is not None:
             t3 = time.perf_counter()
-            d.update(nav_ms=1e3 * (times[2] - times[1]), node_ms=1e3 * (t3 - times[0]), scan=self.scanned)
+            d.update(nav_ms=1e3 * (times[2] - times[1]), node_ms=1e3 * (t3 - times[0]), scan=self.scanned,
+                     scan_ms=self.scan_ms if self.scanned else 0.0)
         self.last = d
         self.status_pub.publish(String(data=json.dumps(d)))
 
