@@ -4,7 +4,8 @@
 arguments of :meth:`LocalPlanner.decide` alone (the pose, the scan's ranges and its angles), with
 exactly the code that ``Scenario(sensing="scan")`` uses in simulation: the scan's hits (and the
 links between consecutive hits closer than the robot's diameter) are the only obstacles; unseen
-space is taken as free. ``docs/ros.md`` shows a ROS 2 node calling it.
+space is taken as free. The ROS 2 node (:mod:`aahp.ros`, ``docs/ros.md``) hosts the whole
+:class:`aahp.Navigator` instead (decisions, recovery and the velocity controller).
 
 >>> import math, numpy as np, aahp
 >>> lp = aahp.LocalPlanner(aahp.AAHP(), robot_radius=0.2, step_length=0.5, goal=(5.0, 0.0))
