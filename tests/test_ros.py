@@ -310,3 +310,29 @@ def test_shutdown_publishes_zero_velocity(nodes: Nodes, tmp_path: Path) -> None:
     nodes.spin(0.5)
     assert len(f.c.cmds) > n0 and f.c.cmds[-1] == (0.0, 0.0)
     assert p.returncode == 0, nodes.logs()
+
+
+def test_a_plan_on_the_plan_topic_is_followed(nodes: Nodes, tmp_path: Path) -> None:
+    """A nav_msgs/Path on /plan (Nav2's planner server) is a goal and the reference path:
+    /local_plan shows the robot, its local goal and the plan's points ahead."""
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Path as PathMsg
+
+    f = Fake(nodes, tmp_path)
+    local: list[list[tuple[float, float]]] = []
+    nodes.node.create_subscription(PathMsg, "/local_plan",
+                                   lambda m: local.append([(p.pose.position.x, p.pose.position.y) for p in m.poses]), 10)
+    pub = nodes.node.create_publisher(PathMsg, "/plan", 10)
+    assert nodes.spin(10.0, lambda: pub.get_subscription_count() > 0)
+    plan = PathMsg()
+    plan.header.frame_id = "map"
+    for x, y in ((1.0, 1.0), (1.5, 4.0), (4.5, 4.5)):
+        ps = PoseStamped()
+        ps.header.frame_id = "map"
+        ps.pose.position.x, ps.pose.position.y = x, y
+        ps.pose.orientation.w = 1.0
+        plan.poses.append(ps)
+    pub.publish(plan)
+    assert f.feed(5.0, None, lambda: f.c.last().get("status") == "driving" and bool(local)), (f.c.status[-3:], nodes.logs())
+    assert f.c.last()["goal"] == [4.5, 4.5]
+    assert local[-1][0] == pytest.approx((1.0, 1.0)) and local[-1][-2:] == [(1.5, 4.0), (4.5, 4.5)]
