@@ -221,7 +221,8 @@ class PlannerNode(Node):  # type: ignore[misc]
         if self.scan is None or now - self.scan_t > self.p["scan_timeout"]:
             return self.stop("no scan yet" if self.scan is None else f"scan is {now - self.scan_t:.2f} s old (scan_timeout {self.p['scan_timeout']} s)")
         if now < self.last_t:  # the clock went back (a restarted simulation): start over
-            self.nav = None
+            self.get_logger().warn(f"the clock went back from {self.last_t:.3f} s to {now:.3f} s: planning again")
+            self.nav, self.last_t = None, -math.inf
         if self.nav is None:
             self.nav = self.build(pose)
             if self.nav is None:
