@@ -336,3 +336,26 @@ def test_a_plan_on_the_plan_topic_is_followed(nodes: Nodes, tmp_path: Path) -> N
     assert f.feed(5.0, None, lambda: f.c.last().get("status") == "driving" and bool(local)), (f.c.status[-3:], nodes.logs())
     assert f.c.last()["goal"] == [4.5, 4.5]
     assert local[-1][0] == pytest.approx((1.0, 1.0)) and local[-1][-2:] == [(1.5, 4.0), (4.5, 4.5)]
+
+
+def test_a_clock_that_goes_back_plans_again(nodes: Nodes, tmp_path: Path) -> None:
+    """On sim time, a clock that jumps back (a restarted simulation) rebuilds the Navigator: the
+    node drives on, it does not raise (the Navigator refuses time going backwards)."""
+    from rosgraph_msgs.msg import Clock
+
+    f = Fake(nodes, tmp_path, use_sim_time=True)
+
+    def run(t0: float, seconds: float, until: Any) -> bool:
+        end, t = time.monotonic() + seconds, t0
+        while time.monotonic() < end:
+            f.clock_pub.publish(Clock(clock=rclpy.time.Time(seconds=t).to_msg()))
+            if f.feed(0.05, None, until):
+                return True
+            t += 0.05
+        return False
+
+    f.c.goal_pub.publish(_goal(4.5, 4.5))
+    assert run(100.0, 5.0, lambda: f.c.last().get("status") == "driving" and f.c.last()["t"] > 99), nodes.logs()
+    assert run(1.0, 5.0, lambda: f.c.last().get("status") == "driving" and f.c.last()["t"] < 50), (f.c.status[-3:], nodes.logs())
+    assert "clock went back" in nodes.logs()
+    assert all(p.poll() is None for p in nodes.procs)
