@@ -59,9 +59,14 @@ def episode(name: str, domain: int, limit: float) -> dict:
     log = open(tmp / "planner.log", "wb")
     proc = subprocess.Popen([sys.executable, "-m", "aahp", "ros", "planner", "--params", str(tmp / "p.yaml"), "--ros-args",
                              "-p", "use_sim_time:=true"], env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-    from rclpy.executors import SingleThreadedExecutor
+    if os.environ.get("AAHP_ROS_EXECUTOR", "events") == "events":
+        from rclpy.experimental import EventsExecutor
 
-    ex = SingleThreadedExecutor(context=ctx)
+        ex = EventsExecutor(context=ctx)
+    else:
+        from rclpy.executors import SingleThreadedExecutor
+
+        ex = SingleThreadedExecutor(context=ctx)
     ex.add_node(node)
     try:
         end = time.monotonic() + 30

@@ -313,6 +313,23 @@ class PlannerNode(Node):  # type: ignore[misc]
         self.status_pub.publish(String(data=json.dumps(d)))
 
 
+def _executor() -> Any:
+    """rclpy's events executor where there is one (half the wake-up cost of the wait-set
+    executor: BENCHMARKS.md), else the single-threaded one."""
+    import os
+
+    if os.environ.get("AAHP_ROS_EXECUTOR", "events") == "events":
+        try:
+            from rclpy.experimental import EventsExecutor  # type: ignore[import-untyped]
+
+            return EventsExecutor()
+        except ImportError:
+            pass
+    from rclpy.executors import SingleThreadedExecutor  # type: ignore[import-untyped]
+
+    return SingleThreadedExecutor()
+
+
 def spin_until_signal(node: Any) -> None:
     """Spin ``node`` until SIGINT or SIGTERM (handled here, so that the node can still publish
     after the signal)."""
@@ -320,10 +337,13 @@ def spin_until_signal(node: Any) -> None:
 
     stop: list[int] = []
     previous = {sig: signal.signal(sig, lambda s, _f: stop.append(s)) for sig in (signal.SIGINT, signal.SIGTERM)}
+    executor = _executor()
+    executor.add_node(node)
     try:
         while not stop and rclpy.ok():
-            rclpy.spin_once(node, timeout_sec=0.1)
+            executor.spin_once(timeout_sec=0.1)
     finally:
+        executor.remove_node(node)
         for sig, h in previous.items():
             signal.signal(sig, h)
 
