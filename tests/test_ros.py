@@ -47,8 +47,8 @@ class Nodes:
     def __init__(self, domain: int, tmp: Path) -> None:
         self.domain, self.tmp = domain, tmp
         self.procs: list[subprocess.Popen[bytes]] = []
-        for k, v in _env(domain).items():
-            os.environ[k] = v
+        self.saved = {k: os.environ.get(k) for k in ("ROS_AUTOMATIC_DISCOVERY_RANGE", "FASTDDS_BUILTIN_TRANSPORTS", "ROS_DOMAIN_ID")}
+        os.environ.update({k: _env(domain)[k] for k in self.saved})  # this process's participant too
         self.ctx = rclpy.Context()
         from rclpy.signals import SignalHandlerOptions
 
@@ -88,6 +88,11 @@ class Nodes:
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.shutdown(context=self.ctx)
+        for k, v in self.saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
     def logs(self) -> str:
         return "\n".join(f.read_text(errors="replace")[-3000:] for f in sorted(self.tmp.glob("*.log")))
