@@ -130,7 +130,9 @@ fn growth_follows_the_covariance() {
                     .iter()
                     .find(|t| !t.is_static(p.config()))
                     .unwrap();
-                growth.push((d.growth, tr.sigma_v()));
+                let v = tr.velocity();
+                let grows = tr.is_moving() || v[0].hypot(v[1]) >= p.config().min_speed;
+                growth.push((d.growth, if grows { tr.sigma_v() } else { f64::NAN }));
             }
         }
         growth
@@ -142,8 +144,15 @@ fn growth_follows_the_covariance() {
     let g = run(c);
     assert!(g.len() >= 10);
     for (growth, sigma) in &g {
-        assert!((growth - (c.growth_sigma * sigma).min(c.max_growth)).abs() < 1e-12);
+        if sigma.is_nan() {
+            // An unknown track estimated standing does not grow.
+            assert_eq!(*growth, 0.0);
+        } else {
+            assert!((growth - (c.growth_sigma * sigma).min(c.max_growth)).abs() < 1e-12);
+        }
     }
+    let g: Vec<(f64, f64)> = g.into_iter().filter(|x| !x.1.is_nan()).collect();
+    assert!(g.len() >= 10);
     assert!(g[0].0 > g[g.len() - 1].0 + 0.05, "{g:?}");
     // Steady state of the default filter: about 0.23 m/s of velocity deviation.
     assert!((g[g.len() - 1].1 - 0.23).abs() < 0.03, "{g:?}");
@@ -151,7 +160,10 @@ fn growth_follows_the_covariance() {
         growth: Some(0.4),
         ..c
     });
-    assert!(fixed.iter().all(|(growth, _)| *growth == 0.4));
+    assert!(fixed
+        .iter()
+        .all(|(growth, sigma)| *growth == if sigma.is_nan() { 0.0 } else { 0.4 }));
+    assert!(fixed.iter().filter(|x| !x.1.is_nan()).count() >= 10);
 }
 
 #[test]
