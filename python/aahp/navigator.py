@@ -308,11 +308,13 @@ class Navigator:
             angle_increment=abs(scan.angle_increment), range_max=scan.range_max, movers=discs,
         )
 
-    def _fit(self, fov: float, n: int) -> None:
+    def _fit(self, fov: float, n: int) -> float:
         """Tracker and memory for scans of ``n`` rays over ``fov`` (a robot's lidar need not be
-        the scenario's: they are rebuilt for the scans the navigator is given)."""
+        the scenario's: they are rebuilt for the scans the navigator is given). Returns the fan
+        they take: ``fov``, a full turn where float32 angles made it a hair more."""
+        fov = min(fov, 2 * math.pi)
         if self._geometry == (fov, n):
-            return
+            return fov
         self._geometry = (fov, n)
         sc = self.scenario
         if (fov, n) != tuple(sc.lidar):
@@ -323,12 +325,13 @@ class Navigator:
             replans = self.replanner.replans
             self.replanner = Replanner(sc)
             self.replanner.replans = replans
+        return fov
 
     def perceive(self, t: float, pose: tuple[float, float, float], ranges: np.ndarray, fov: float) -> np.ndarray | None:
         """Perception and memory for one scan (``pose``: the scan's centre ray along the
         heading): the tracked moving discs (with wall images), and a re-planned reference path
         when the current one is blocked by what the scans have seen."""
-        self._fit(float(fov), int(len(ranges)))
+        fov = self._fit(float(fov), int(len(ranges)))
         if self.replanner is not None and self.current_reference is not None:
             seen = self.replanner.observe(pose, ranges, fov, t)
             if self.replanner.blocked(self.current_reference, pose[:2], seen):
