@@ -244,17 +244,45 @@ impl Memory {
                 }
             }
         }
+        // The path's points hashed into square buckets of side `reach`: a chord tests only the
+        // points of the buckets its box, grown by `reach`, covers (the same predicate as testing
+        // every point against every chord, in time linear in their numbers).
+        let side = c.reach.max(1e-9);
+        let key = |p: [f64; 2]| ((p[0] / side).floor() as i64, (p[1] / side).floor() as i64);
+        let mut buckets: std::collections::HashMap<(i64, i64), Vec<usize>> =
+            std::collections::HashMap::new();
+        for (i, p) in pts.iter().enumerate() {
+            buckets.entry(key(*p)).or_default().push(i);
+        }
         for ch in chords {
             let (a, b) = ([ch[0], ch[1]], [ch[2], ch[3]]);
-            for p in &pts {
-                let q = project(a, b, *p);
-                if (p[0] - q[0]).hypot(p[1] - q[1]) <= c.reach {
+            let lo = key([a[0].min(b[0]) - c.reach, a[1].min(b[1]) - c.reach]);
+            let hi = key([a[0].max(b[0]) + c.reach, a[1].max(b[1]) + c.reach]);
+            if (hi.0 - lo.0 + 1) * (hi.1 - lo.1 + 1) > 4 * pts.len() as i64 {
+                // A chord much longer than the path's extent: test every point.
+                if pts.iter().any(|p| near(a, b, *p, c.reach)) {
                     return Ok(true);
+                }
+                continue;
+            }
+            for i in lo.0..=hi.0 {
+                for j in lo.1..=hi.1 {
+                    if let Some(ids) = buckets.get(&(i, j)) {
+                        if ids.iter().any(|&k| near(a, b, pts[k], c.reach)) {
+                            return Ok(true);
+                        }
+                    }
                 }
             }
         }
         Ok(false)
     }
+}
+
+/// Whether `p` lies within `reach` of the segment `a b`.
+fn near(a: [f64; 2], b: [f64; 2], p: [f64; 2], reach: f64) -> bool {
+    let q = project(a, b, p);
+    (p[0] - q[0]).hypot(p[1] - q[1]) <= reach
 }
 
 /// The point of the segment `a b` nearest `p`.

@@ -377,3 +377,78 @@ fn wall_images_skip_grazing_and_standing_discs() {
     let still = MovingDisc::new([3.0, 5.0], [0.0, 0.0], 0.3);
     assert_eq!(wall_images(&w, &[along, still], 2.5, 0.2).len(), 2);
 }
+
+/// `blocked()` hashes the path's points into buckets; on random paths and chords it must agree
+/// with testing every point against every chord.
+#[test]
+fn blocked_agrees_with_the_brute_force_test() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(15);
+    let cfg = *memory().config();
+    let (mut yes, mut no) = (0, 0);
+    for _ in 0..300 {
+        let mut m = memory();
+        let n = rng.random_range(2..8);
+        let path: Vec<[f64; 2]> = (0..n)
+            .map(|_| [rng.random_range(0.0..10.0), rng.random_range(0.0..10.0)])
+            .collect();
+        let pos = path[0];
+        let chords: Vec<[f64; 4]> = (0..rng.random_range(1..40))
+            .map(|_| {
+                let a = [rng.random_range(0.0..10.0), rng.random_range(0.0..10.0)];
+                let l = if rng.random_bool(0.1) { 8.0 } else { 0.4 };
+                [
+                    a[0],
+                    a[1],
+                    a[0] + rng.random_range(-l..l),
+                    a[1] + rng.random_range(-l..l),
+                ]
+            })
+            .collect();
+        // The brute force: the same sampled points (taken from a second memory's walk) against
+        // every chord.
+        let got = m.blocked(&path, pos, &chords).unwrap();
+        let pts = sample_ahead(&path, cfg.resolution, cfg.lookahead);
+        let want = chords.iter().any(|ch| {
+            pts.iter().any(|p| {
+                let (a, b) = ([ch[0], ch[1]], [ch[2], ch[3]]);
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                let l2 = dx * dx + dy * dy;
+                let u = if l2 > 0.0 {
+                    (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                (p[0] - a[0] - u * dx).hypot(p[1] - a[1] - u * dy) <= cfg.reach
+            })
+        });
+        assert_eq!(got, want, "{path:?} {chords:?}");
+        if got {
+            yes += 1
+        } else {
+            no += 1
+        }
+    }
+    assert!(yes > 20 && no > 20, "{yes} {no}");
+}
+
+/// The points `blocked()` samples from the path's start (the robot on it): every half cell up
+/// to the lookahead.
+fn sample_ahead(path: &[[f64; 2]], resolution: f64, lookahead: f64) -> Vec<[f64; 2]> {
+    let mut pts = vec![path[0]];
+    let mut travelled = 0.0;
+    for w in path.windows(2) {
+        let (s0, s1) = (w[0], w[1]);
+        let l = (s1[0] - s0[0]).hypot(s1[1] - s0[1]);
+        let m = ((l / (0.5 * resolution)).ceil() as usize).max(1);
+        for j in 1..=m {
+            let f = j as f64 / m as f64;
+            pts.push([s0[0] + f * (s1[0] - s0[0]), s0[1] + f * (s1[1] - s0[1])]);
+            travelled += l / m as f64;
+            if travelled > lookahead {
+                return pts;
+            }
+        }
+    }
+    pts
+}
