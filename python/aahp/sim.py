@@ -22,7 +22,7 @@ import numpy as np
 from aahp import _aahp
 from aahp.crowd import CrowdStepper, crowd_metrics
 from aahp.planners import Planner, planner_from_name
-from aahp.navigator import Command, Navigator
+from aahp.navigator import Command, Navigator, _resolve
 from aahp.tracking import exact_discs
 from aahp.scenario import DEFAULTS, MAX_SCANS_PER_STEP, Scenario
 
@@ -171,14 +171,6 @@ def _wrap(a: float) -> float:
     return a - math.pi
 
 
-def _resolve(planner: str | Planner) -> Planner:
-    if isinstance(planner, Planner):
-        return planner
-    if isinstance(planner, str):
-        return planner_from_name(planner)
-    raise _aahp.UnknownMethodError(f"planner must be a name or a planner object, got {type(planner).__name__}")
-
-
 def _fmt(x: float, y: float) -> str:
     return f"({x:.2f}, {y:.2f})"
 
@@ -274,6 +266,38 @@ def simulate(
     return _Host(scenario, nav, record).run(limit, planning_time)
 
 
+class _Truth:
+    """The simulated world of one episode, shared by the hosts (``simulate``, ``aahp ros sim``):
+    the scene the lidar scans (the map, the unknown obstacles, the movers where they stand), the
+    reactive movers stepped with the robot's moves, and the independent check of every move."""
+
+    def __init__(self, sc: Scenario) -> None:
+        self.sc = sc
+        self.scene = _scene(sc)
+        self.crowd = CrowdStepper(sc)  # the reactive movers, stepped with the robot's moves
+        self.movers = self.crowd.movers
+        # The scene holds the movers where they stand at the start of the step, and the
+        # checker's static test sees them there too (for route movers, as it always has). Reactive
+        # movers step into space the robot left, and out of space it enters: the checker gets a
+        # scene without them and meets them in space and time only.
+        self.check_scene = self.scene if not self.crowd.tracks else _scene(sc)
+        self.check = _Checker(sc, self.check_scene, self.movers)
+        self.sensor = self.scene if self.scene is not None else sc.world
+
+    def movers_at(self, t: float) -> None:
+        """Put the movers where they are at ``t`` (s)."""
+        if self.scene is not None and self.sc.movers:
+            self.scene.set_moving([m.shape_at(t)._flat() for m in self.movers])
+            if self.check_scene is not self.scene:
+                self.check_scene.set_moving([m.shape_at(t)._flat() for m in self.sc.movers if not m.reactive])
+
+    def move(self, a: tuple[float, float], b: tuple[float, float], t0: float, t1: float) -> str:
+        """Step the crowd with the robot's move from ``a`` (at ``t0``) to ``b`` (at ``t1``), then
+        check it: "" when clear, otherwise what it touched."""
+        self.crowd.advance(a, b, t0, t1, self.sc.robot_radius)
+        return self.check.move(a, b, t0, t1)
+
+
 class _Host:
     """The simulator around one :class:`~aahp.Navigator`: each tick it advances the movers,
     scans, ticks the navigator, integrates the kinematics and checks the move; it judges the
@@ -281,16 +305,9 @@ class _Host:
 
     def __init__(self, sc: Scenario, nav: Navigator, record: bool) -> None:
         self.sc, self.nav, self.record = sc, nav, record
-        self.scene = _scene(sc)
-        self.crowd = CrowdStepper(sc)  # the reactive movers, stepped with the robot's moves
-        self.movers = self.crowd.movers
-        # The loop's scene holds the movers where they stand at the start of the step, and the
-        # checker's static test sees them there too (for route movers, as it always has). Reactive
-        # movers step into space the robot left, and out of space it enters: the checker gets a
-        # scene without them and meets them in space and time only.
-        self.check_scene = self.scene if not self.crowd.tracks else _scene(sc)
-        self.check = _Checker(sc, self.check_scene, self.movers)
-        self.sensor = self.scene if self.scene is not None else sc.world
+        self.truth = _Truth(sc)
+        self.scene, self.crowd, self.movers = self.truth.scene, self.truth.crowd, self.truth.movers
+        self.check, self.sensor = self.truth.check, self.truth.sensor
         self.fov, self.rays = sc.lidar
         self.inc = self.fov / (self.rays - 1) if self.rays > 1 else 0.0
         self.scan_only = sc.sensing == "scan"
@@ -303,10 +320,7 @@ class _Host:
         self.scan_every = max(1, int(round(sc.control_rate / sc.scan_rate)))
 
     def movers_at(self, t: float) -> None:
-        if self.scene is not None and self.sc.movers:
-            self.scene.set_moving([m.shape_at(t)._flat() for m in self.movers])
-            if self.check_scene is not self.scene:
-                self.check_scene.set_moving([m.shape_at(t)._flat() for m in self.sc.movers if not m.reactive])
+        self.truth.movers_at(t)
 
     def lidar(self, pose: tuple[float, float, float]) -> np.ndarray:
         return self.sensor.scan(pose, self.fov, self.rays, self.sc.sensor_range)
@@ -401,8 +415,7 @@ class _Host:
                 # takes its length over the speed.
                 duration = self.dt if (cmd.decided or turn) else math.hypot(nx - x, ny - y) / sc.robot_speed
             cmds.append((v, w))
-            self.crowd.advance((x, y), (nx, ny), sim_t, sim_t + duration, sc.robot_radius)
-            hit = check.move((x, y), (nx, ny), sim_t, sim_t + duration)
+            hit = self.truth.move((x, y), (nx, ny), sim_t, sim_t + duration)
             if not self.unicycle:
                 self.between((x, y), (nx, ny, nth), sim_t)
             if cmd.decided and not turn and math.isfinite(cmd.scan_safety):

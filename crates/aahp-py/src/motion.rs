@@ -21,6 +21,20 @@ fn limits(l: Limits) -> UnicycleLimits {
     }
 }
 
+/// The tracking law's parameters `(rotate_threshold, rotate_gain)`, approach regulation on.
+pub(crate) fn track_config(track: (f64, f64)) -> TrackConfig {
+    TrackConfig {
+        rotate_threshold: track.0,
+        rotate_gain: track.1,
+        approach: true,
+    }
+}
+
+/// Unicycle limits from `(max_speed, max_yaw_rate, max_accel, max_yaw_accel, period)`.
+pub(crate) fn unicycle_limits(l: Limits) -> UnicycleLimits {
+    limits(l)
+}
+
 fn out(c: Twist, p: Pose2) -> Out {
     ((p.x, p.y, p.theta), (c.v, c.w))
 }
@@ -37,11 +51,7 @@ fn drive_py(
     limits: Limits,
     track: (f64, f64),
 ) -> PyResult<Out> {
-    let cfg = TrackConfig {
-        rotate_threshold: track.0,
-        rotate_gain: track.1,
-        approach: true,
-    };
+    let cfg = track_config(track);
     let (c, p) = motion::drive(
         Pose2::new(pose.0, pose.1, pose.2),
         Twist::new(velocity.0, velocity.1),
@@ -64,11 +74,7 @@ fn turn_py(
     limits: Limits,
     track: (f64, f64),
 ) -> PyResult<Out> {
-    let cfg = TrackConfig {
-        rotate_threshold: track.0,
-        rotate_gain: track.1,
-        approach: true,
-    };
+    let cfg = track_config(track);
     let (c, p) = motion::turn(
         Pose2::new(pose.0, pose.1, pose.2),
         Twist::new(velocity.0, velocity.1),

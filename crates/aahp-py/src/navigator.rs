@@ -1,6 +1,6 @@
 //! Bindings of `aahp_core::navigator`: the robot side of an episode, one call per tick.
 
-use aahp_core::motion::{TrackConfig, Twist, UnicycleLimits};
+use aahp_core::motion::Twist;
 use aahp_core::navigator::{Command, Kinematics, NavConfig, Navigator};
 use aahp_core::planner::{LaserScan, MovingDisc};
 use aahp_core::world::{Pose2, World};
@@ -60,18 +60,8 @@ impl PyNavigator {
         let kinematics = match kinematics {
             "jump" => Kinematics::Jump { speed },
             "unicycle" => Kinematics::Unicycle {
-                limits: UnicycleLimits {
-                    max_speed: limits.0,
-                    max_yaw_rate: limits.1,
-                    max_accel: limits.2,
-                    max_yaw_accel: limits.3,
-                    period: limits.4,
-                },
-                track: TrackConfig {
-                    rotate_threshold: track.0,
-                    rotate_gain: track.1,
-                    approach: true,
-                },
+                limits: crate::motion::unicycle_limits(limits),
+                track: crate::motion::track_config(track),
                 redecide,
                 tracking_margin,
             },

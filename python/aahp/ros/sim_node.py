@@ -33,8 +33,7 @@ from std_msgs.msg import String  # type: ignore[import-untyped]
 from aahp import _aahp
 from aahp.ros.convert import occupancy, quaternion_of
 from aahp.scenario import Scenario
-from aahp.crowd import CrowdStepper
-from aahp.sim import _Checker, _scene
+from aahp.sim import _Truth
 
 CONTACTS_TOPIC = "/aahp/contacts"
 
@@ -51,13 +50,9 @@ class SimNode(Node):  # type: ignore[misc]
     def __init__(self, sc: Scenario, *, frame: str = "map", map_resolution: float = 0.05, **kwargs: Any) -> None:
         super().__init__("aahp_sim", **kwargs)
         self.sc, self.frame = sc, frame
-        self.scene = _scene(sc)
-        # Reactive movers (ORCA, social force) are stepped with the robot's moves, as in simulate.
-        self.crowd = CrowdStepper(sc)
-        self.movers = self.crowd.movers
-        self.check_scene = self.scene if not self.crowd.tracks else _scene(sc)
-        self.check = _Checker(sc, self.check_scene, self.movers)
-        self.sensor = self.scene if self.scene is not None else sc.world
+        # The simulated world as simulate has it: reactive movers stepped with the robot's moves.
+        self.truth = _Truth(sc)
+        self.scene, self.sensor = self.truth.scene, self.truth.sensor
         self.fov, self.rays = sc.lidar
         self.inc = self.fov / (self.rays - 1) if self.rays > 1 else 0.0
         self.period_ns = int(round(1e9 / sc.control_rate))
@@ -117,10 +112,8 @@ class SimNode(Node):  # type: ignore[misc]
         v, w = self.clamp(*self.wanted)
         t0 = self.t_ns * 1e-9
         nxt = _aahp.unicycle_integrate(self.pose, (v, w), self.dt)
-        self.crowd.advance(self.pose[:2], nxt[:2], t0, t0 + self.dt, self.sc.robot_radius)
-        if self.check_scene is not None and self.check_scene is not self.scene:
-            self.check_scene.set_moving([m.shape_at(t0)._flat() for m in self.sc.movers if not m.reactive])
-        hit = self.check.move(self.pose[:2], nxt[:2], t0, t0 + self.dt)
+        self.truth.movers_at(t0)
+        hit = self.truth.move(self.pose[:2], nxt[:2], t0, t0 + self.dt)
         self.pose, self.applied = (float(nxt[0]), float(nxt[1]), float(nxt[2])), (v, w)
         self.k += 1
         if hit:
@@ -153,8 +146,7 @@ class SimNode(Node):  # type: ignore[misc]
         """The simulated lidar's scan from the robot's pose, movers where they are now."""
         sc = self.sc
         t = self.t_ns * 1e-9
-        if self.scene is not None and sc.movers:
-            self.scene.set_moving([m.shape_at(t)._flat() for m in self.movers])
+        self.truth.movers_at(t)
         r = np.asarray(self.sensor.scan(self.pose, self.fov, self.rays, sc.sensor_range), dtype=np.float64)
         r = np.where(r >= sc.sensor_range, np.inf, r)  # no return
         msg = LaserScan()

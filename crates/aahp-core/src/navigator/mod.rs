@@ -568,6 +568,25 @@ impl Navigator {
         })
     }
 
+    /// A decided tick that drops the point and brakes at the largest deceleration.
+    fn brake(
+        &mut self,
+        velocity: Twist,
+        l: &UnicycleLimits,
+        status: NavStatus,
+        reason: String,
+    ) -> Command {
+        self.target = None;
+        self.heading = None;
+        let c = motion::limit(Twist::ZERO, velocity, l);
+        Command {
+            v: c.v,
+            w: c.w,
+            decided: true,
+            ..Command::stop(status, reason)
+        }
+    }
+
     fn stuck_reason(&self, pose: Pose2) -> String {
         let after = if self.turns > 0 {
             format!(" after {} in-place turns", self.turns)
@@ -642,16 +661,8 @@ impl Navigator {
                 } else if velocity.v > 0.0 {
                     // No move from a moving base: brake first (a base cannot turn in place while
                     // it moves); the recovery chain starts once it stands.
-                    self.target = None;
-                    self.heading = None;
                     self.recovering = true;
-                    let c = motion::limit(Twist::ZERO, velocity, limits);
-                    return Ok(Command {
-                        v: c.v,
-                        w: c.w,
-                        decided: true,
-                        ..Command::stop(NavStatus::Recovering, String::new())
-                    });
+                    return Ok(self.brake(velocity, limits, NavStatus::Recovering, String::new()));
                 } else if self.cfg.rotate
                     && (self.turns < self.cfg.recovery_turns || self.heading.is_some())
                 {
@@ -663,15 +674,8 @@ impl Navigator {
                     self.recovering = true;
                     self.target = None;
                 } else {
-                    self.target = None;
-                    self.heading = None;
-                    let c = motion::limit(Twist::ZERO, velocity, limits);
-                    return Ok(Command {
-                        v: c.v,
-                        w: c.w,
-                        decided: true,
-                        ..Command::stop(NavStatus::Stuck, self.stuck_reason(pose))
-                    });
+                    let reason = self.stuck_reason(pose);
+                    return Ok(self.brake(velocity, limits, NavStatus::Stuck, reason));
                 }
             }
         }
