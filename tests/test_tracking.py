@@ -156,11 +156,11 @@ def test_bad_track_growth_is_a_scenario_error(bad) -> None:
 
 
 def test_dodging_walkers_in_view_is_waiting_not_a_loop() -> None:
-    # Corridor seed 6: the robot waits among walkers for over a minute. Counting those entries,
-    # the paper's loop rule ends the episode; by default it gets through. (The shipped corridor,
-    # seed 0, was this case until the tracker stopped taking static clusters for movers: its
-    # robot no longer waits there.)
-    sc = corridor_crossing(6, sensing="scan")
+    # Corridor seed 14: the robot waits among walkers for minutes (298 s to the goal). Counting
+    # those entries, the paper's loop rule ends the episode; by default it gets through. (Seed 0
+    # and then seed 6 were this case until the tracker stopped taking static clusters for movers
+    # and stopped growing standing young tracks: their robots no longer wait there.)
+    sc = corridor_crossing(14, sensing="scan")
     waited = aahp.simulate(sc, "aahp")
     counted = aahp.simulate(dataclasses.replace(sc, traffic_loops=True), "aahp")
     assert waited.outcome == "reached"
