@@ -315,13 +315,9 @@ pub fn turn(
     Ok((c, integrate(pose, c, l.period)))
 }
 
-fn check_state(pose: Pose2, now: Twist) -> Result<()> {
-    if !(pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite()) {
-        return Err(Error::InvalidValue(format!(
-            "pose must be finite, got ({}, {}, {})",
-            pose.x, pose.y, pose.theta
-        )));
-    }
+/// [`Error::InvalidValue`] unless the pose and the velocity are finite.
+pub(crate) fn check_state(pose: Pose2, now: Twist) -> Result<()> {
+    crate::world::check_pose(pose)?;
     if !(now.v.is_finite() && now.w.is_finite()) {
         return Err(Error::InvalidValue(format!(
             "velocity must be finite, got ({}, {})",

@@ -223,8 +223,10 @@ pub struct Navigator {
     last_pose: Option<Pose2>,
     last_step: Option<Step>,
     recoveries: usize,
-    /// The latest scan's points, for the goal check and the collision guard between scans.
+    /// The latest scan's points, for the decision, the goal check and the collision guard
+    /// between scans, and the link gap they were built with.
     cloud: Option<ScanCloud>,
+    cloud_gap: f64,
 }
 
 /// Distance (m) the guard's samples along the commanded arc are apart, as a fraction of the
@@ -271,6 +273,7 @@ impl Navigator {
             last_step: None,
             recoveries: 0,
             cloud: None,
+            cloud_gap: 0.0,
         })
     }
 
@@ -345,18 +348,7 @@ impl Navigator {
                 )));
             }
         }
-        if !(pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite()) {
-            return Err(Error::InvalidValue(format!(
-                "pose must be finite, got ({}, {}, {})",
-                pose.x, pose.y, pose.theta
-            )));
-        }
-        if !(velocity.v.is_finite() && velocity.w.is_finite()) {
-            return Err(Error::InvalidValue(format!(
-                "velocity must be finite, got ({}, {})",
-                velocity.v, velocity.w
-            )));
-        }
+        motion::check_state(pose, velocity)?;
         let dt = self.last_t.map_or(0.0, |t0| t - t0);
         self.last_t = Some(t);
         let jumped = self.last_pose.is_some_and(|q| {
@@ -402,9 +394,10 @@ impl Navigator {
             scan.angle_increment,
             scan.ranges,
             scan.range_max,
-            2.0 * self.planner.sensor().robot_radius,
+            self.planner.scan_link_gap(),
         )?;
         self.cloud = Some(cloud);
+        self.cloud_gap = self.planner.scan_link_gap();
         Ok(())
     }
 
@@ -492,8 +485,23 @@ impl Navigator {
                 ScanMode::Evade => self.planner.step_evade(*w, pose, movers, h),
             },
             View::Scan(scan) => {
-                self.planner
-                    .step_scan(pose, *scan, self.cfg.scan_margin, movers, h, mode)
+                // The scan's obstacles were built when the tick kept the scan; they serve the
+                // decision while the planner's link gap is the one they were built with (the
+                // tracking margin can change the planner's radius between the two).
+                let m = self.cfg.scan_margin;
+                match self.cloud.take() {
+                    Some(cloud) if self.cloud_gap == self.planner.scan_link_gap() => {
+                        let out = self
+                            .planner
+                            .step_scan_cloud(pose, *scan, &cloud, m, movers, h, mode);
+                        self.cloud = Some(cloud);
+                        out
+                    }
+                    kept => {
+                        self.cloud = kept;
+                        self.planner.step_scan(pose, *scan, m, movers, h, mode)
+                    }
+                }
             }
             View::Nothing => Err(Error::InvalidValue(
                 "a decision needs the exact world or a new scan".into(),

@@ -1,7 +1,7 @@
 //! The robot's lidar and the hits of one scan that the map does not explain.
 
 use crate::error::{Error, Result};
-use crate::world::{Pose2, World};
+use crate::world::{check_pose, Pose2, World};
 
 /// The geometry of the robot's scans, in the `sensor_msgs/LaserScan` convention: ray `i` is at
 /// `theta + angle_min + i * angle_increment` from the robot's heading `theta`; a range at or
@@ -157,18 +157,6 @@ pub fn unexplained_hits(
         }
     }
     Ok((idx, pts))
-}
-
-/// [`Error::InvalidValue`] unless every coordinate of `pose` is finite.
-pub(crate) fn check_pose(pose: Pose2) -> Result<()> {
-    if pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::InvalidValue(format!(
-            "pose must be finite, got ({}, {}, {})",
-            pose.x, pose.y, pose.theta
-        )))
-    }
 }
 
 /// [`Error::InvalidValue`] unless `t` is finite.

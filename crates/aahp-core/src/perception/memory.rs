@@ -3,8 +3,9 @@
 
 use std::collections::BTreeMap;
 
-use super::lidar::{check_pose, check_time, unexplained_hits, Lidar};
+use super::lidar::{check_time, unexplained_hits, Lidar};
 use crate::error::{Error, Result};
+use crate::world::check_pose;
 use crate::world::{Pose2, World};
 
 /// The memory's parameters (the simulator derives them from the scenario's A* grid).

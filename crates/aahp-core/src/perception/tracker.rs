@@ -4,9 +4,10 @@ use std::collections::HashMap;
 
 use super::circle::{fit_circle, mean};
 use super::kalman::Axis;
-use super::lidar::{check_pose, check_time, unexplained_hits, Lidar};
+use super::lidar::{check_time, unexplained_hits, Lidar};
 use crate::error::{Error, Result};
 use crate::planner::MovingDisc;
+use crate::world::check_pose;
 use crate::world::{Pose2, World};
 
 /// A cell hit in one scan after more than this long (s) without a hit starts its streak again.

@@ -33,7 +33,7 @@ pub use reference::{plan_reference_path, ReferenceConfig, ReferencePath};
 pub use tracker::PathTracker;
 
 use crate::error::{Error, Result};
-use crate::world::{Pose2, ScanCloud, World};
+use crate::world::{check_pose, Pose2, ScanCloud, World};
 
 /// Which decision rule a [`Planner`] applies.
 #[derive(Debug, Clone, PartialEq)]
@@ -88,18 +88,6 @@ pub struct LaserScan<'a> {
     pub ranges: &'a [f64],
     /// The lidar's range (m).
     pub range_max: f64,
-}
-
-/// [`Error::InvalidValue`] unless every coordinate of `pose` is finite.
-fn check_pose(pose: Pose2) -> Result<()> {
-    if pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::InvalidValue(format!(
-            "pose must be finite, got ({}, {}, {})",
-            pose.x, pose.y, pose.theta
-        )))
-    }
 }
 
 /// Which decision [`Planner::step_scan`] makes.
@@ -335,11 +323,41 @@ impl Planner {
             scan.angle_increment,
             scan.ranges,
             scan.range_max,
-            2.0 * self.sensor.robot_radius,
+            self.scan_link_gap(),
         )?;
+        self.step_scan_cloud(pose, scan, &cloud, margin, movers, horizon, mode)
+    }
+
+    /// The link gap of the scan's obstacles (m): the robot's diameter ([`Planner::step_scan`]).
+    pub fn scan_link_gap(&self) -> f64 {
+        2.0 * self.sensor.robot_radius
+    }
+
+    /// [`Planner::step_scan`] with the scan's obstacles already built: `cloud` is
+    /// `ScanCloud::from_scan` of `scan` at `pose` with the link gap [`Planner::scan_link_gap`]
+    /// (a caller that keeps the cloud of a scan, as the navigator does, builds it once).
+    ///
+    /// # Errors
+    /// As [`Planner::step_scan`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_scan_cloud(
+        &mut self,
+        pose: Pose2,
+        scan: LaserScan<'_>,
+        cloud: &ScanCloud,
+        margin: f64,
+        movers: &[MovingDisc],
+        horizon: [f64; 2],
+        mode: ScanMode,
+    ) -> Result<Step> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(Error::InvalidValue(format!(
+                "scan margin must be finite and >= 0, got {margin}"
+            )));
+        }
         let inflated = Inflated {
-            inner: &cloud,
-            margin: escape_margin(&cloud, pose, self.sensor.robot_radius, margin),
+            inner: cloud,
+            margin: escape_margin(cloud, pose, self.sensor.robot_radius, margin),
         };
         let seen = Seen::of_scan(
             &inflated,

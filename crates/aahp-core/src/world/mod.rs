@@ -334,6 +334,18 @@ pub fn try_shortcut_path(world: &World, points: &[[f64; 2]], radius: f64) -> Res
     Ok(shortcut_path(world, points, radius))
 }
 
+/// [`Error::InvalidValue`] unless every coordinate of `pose` is finite.
+pub(crate) fn check_pose(pose: Pose2) -> Result<()> {
+    if pose.x.is_finite() && pose.y.is_finite() && pose.theta.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::InvalidValue(format!(
+            "pose must be finite, got ({}, {}, {})",
+            pose.x, pose.y, pose.theta
+        )))
+    }
+}
+
 pub(crate) fn check_points(points: &[[f64; 2]], what: &str) -> Result<()> {
     match points
         .iter()
