@@ -10,7 +10,13 @@
 //! - `navigator/poles/tick_between`: a tick between scans (controller and guard only);
 //! - `navigator/poles/decision`: the planner's decision alone from the same scan
 //!   (`Planner::step_scan`), for the split;
-//! - `navigator/poles/control`: the controller alone (`motion::drive`).
+//! - `navigator/poles/control`: the controller alone (`motion::drive`);
+//! - `navigator/poles/tick_full`: the whole robot side of a tick with a new scan
+//!   (`Navigator::tick_scan` with perception and memory: the tracker, the memory of unexplained
+//!   hits and the blocked-path test, then the tick), along a drive up the field at 1 m/s with a
+//!   scan every 0.1 s (60 scans; the navigator starts again at the end of the drive);
+//! - `navigator/poles/perceive`: perception and memory alone on the same drive
+//!   (`Navigator::perceive`).
 //!
 //! Timed at 8 poses along the field; the median over them is the figure.
 
@@ -18,8 +24,11 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use aahp_core::motion::{self, TrackConfig, Twist, UnicycleLimits};
-use aahp_core::navigator::{Kinematics, NavConfig, Navigator, View};
-use aahp_core::planner::{AahpConfig, LaserScan, Method, Planner, ScanMode, SensorConfig};
+use aahp_core::navigator::{Kinematics, NavConfig, Navigator, ReplanConfig, SensesConfig, View};
+use aahp_core::perception::{MemoryConfig, TrackerConfig};
+use aahp_core::planner::{
+    AahpConfig, LaserScan, Method, Planner, ReferenceConfig, ScanMode, SensorConfig,
+};
 use aahp_core::world::{Obstacle, Pose2, World};
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -88,6 +97,37 @@ fn config() -> NavConfig {
     }
 }
 
+/// The pole-field scenario's perception and memory (`aahp.Navigator` for `pole_field.py`):
+/// the tracker's defaults, wall images over the step plus the dwell, re-planning on a 0.1 m grid.
+fn senses() -> SensesConfig {
+    let s = sensor();
+    SensesConfig {
+        tracker: Some(TrackerConfig::default()),
+        images: Some(2.5),
+        replan: Some(ReplanConfig {
+            memory: MemoryConfig {
+                resolution: 0.1,
+                origin: [0.0, 0.0],
+                tolerance: 0.075,
+                link: 2.0 * s.robot_radius,
+                reach: s.robot_radius + 0.25,
+                lookahead: s.range,
+                memory: 30.0,
+            },
+            min_interval: 3,
+            reference: ReferenceConfig {
+                resolution: 0.1,
+                margin: 0.25,
+                shortcut: true,
+            },
+            robot_radius: s.robot_radius,
+            grid: None,
+        }),
+        range_max: s.range,
+        geometry: (s.lidar_fov, s.lidar_rays),
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let truth = World::new([8.0, 16.0], &poles()).expect("a pole field");
     let s = sensor();
@@ -150,6 +190,66 @@ fn bench(c: &mut Criterion) {
             black_box(
                 p.step_scan(poses[i], scan(i), 0.01, &[], [0.5, 2.0], ScanMode::Forward)
                     .expect("a step"),
+            )
+        })
+    });
+    // A drive up the field: 60 scans 0.1 m and 0.1 s apart, weaving a little.
+    let map = World::new([8.0, 16.0], &[]).expect("an empty map");
+    let drive: Vec<(Pose2, Vec<f64>)> = (0..60)
+        .map(|k| {
+            let y = 3.0 + 0.1 * k as f64;
+            Pose2::new(
+                4.0 + 0.3 * (0.3 * k as f64).sin(),
+                y,
+                1.5 + 0.1 * (0.2 * k as f64).cos(),
+            )
+        })
+        .filter(|p| truth.clearance([p.x, p.y]) > 0.3)
+        .map(|p| {
+            let mut r = vec![0.0; RAYS];
+            truth.scan(p, s.lidar_fov, s.range, &mut r);
+            (p, r)
+        })
+        .collect();
+    let drive_scan = |k: usize| LaserScan {
+        angle_min: -0.5 * s.lidar_fov,
+        angle_increment: inc,
+        ranges: &drive[k].1,
+        range_max: s.range,
+    };
+    let fresh = || {
+        let mut nav = Navigator::new(planner(), config(), [4.0, 14.0]).expect("valid");
+        nav.set_senses(senses()).expect("valid");
+        nav
+    };
+    g.bench_function("tick_full", |b| {
+        let mut nav = fresh();
+        let mut k = 0;
+        b.iter(|| {
+            let i = k % drive.len();
+            if i == 0 {
+                nav = fresh();
+            }
+            k += 1;
+            let c = nav
+                .tick_scan(&map, 0.1 * i as f64, drive[i].0, vel, drive_scan(i), &[])
+                .expect("a command");
+            black_box(c)
+        })
+    });
+    g.bench_function("perceive", |b| {
+        let mut nav = fresh();
+        let mut k = 0;
+        b.iter(|| {
+            let i = k % drive.len();
+            if i == 0 {
+                nav = fresh();
+            }
+            k += 1;
+            let (p, r) = &drive[i];
+            black_box(
+                nav.perceive(&map, 0.1 * i as f64, *p, r, s.lidar_fov)
+                    .expect("discs"),
             )
         })
     });

@@ -193,10 +193,53 @@ class Navigator:
         angle_increment: float = 0.0,
         range_max: float = 0.0,
         movers: npt.NDArray[np.float64] | None = None,
+        perceive: float | None = None,
     ) -> tuple[
         float, float, str, tuple[float, float] | None, tuple[float, float, float] | None, str, bool, bool, float, int
     ]:
-        """One tick: (v, w, status, local_goal, jump pose, reason, decided, braked, scan_safety, choice)."""
+        """One tick: (v, w, status, local_goal, jump pose, reason, decided, braked, scan_safety, choice);
+        with ``ranges`` and ``perceive`` (the centred fan, rad), perception and memory first."""
+    def tick_scan(
+        self,
+        t: float,
+        pose: tuple[float, float, float],
+        velocity: tuple[float, float],
+        ranges: npt.NDArray[np.float64],
+        angle_min: float,
+        angle_increment: float,
+        range_max: float,
+        movers: npt.NDArray[np.float64] | None = None,
+    ) -> tuple[
+        float, float, str, tuple[float, float] | None, tuple[float, float, float] | None, str, bool, bool, float, int
+    ]:
+        """One tick from a LaserScan-convention scan: perception, memory and the tick."""
+    def set_senses(
+        self,
+        tracker: dict[str, float] | None,
+        images: float | None,
+        replan: tuple[float, tuple[float, float], float, float, float, float, float, int, float, bool, float] | None,
+        range_max: float,
+        fov: float,
+        n_rays: int,
+        grid: tuple[npt.NDArray[np.bool_], float, tuple[float, float]] | None = None,
+    ) -> None:
+        """Perception and memory from the scans (tracker, wall images, re-plan)."""
+    def perceive(
+        self, t: float, pose: tuple[float, float, float], ranges: npt.NDArray[np.float64], fov: float
+    ) -> npt.NDArray[np.float64]:
+        """Perception and memory for one centred scan; the tracked discs (k, 6)."""
+    def observe(
+        self, t: float, pose: tuple[float, float, float], ranges: npt.NDArray[np.float64], fov: float
+    ) -> None:
+        """A scan between two decisions, for the tracker."""
+    @property
+    def replans(self) -> int: ...
+    @property
+    def tracks(self) -> bool: ...
+    @property
+    def remembers(self) -> bool: ...
+    def reference(self) -> npt.NDArray[np.float64] | None:
+        """The reference path (M, 2) being followed, or None."""
     def last_decision(
         self,
     ) -> tuple[

@@ -25,7 +25,6 @@ the navigator".
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -34,9 +33,8 @@ import numpy as np
 
 from aahp import _aahp
 from aahp.planners import APF, Planner, planner_from_name
-from aahp.replan import Replanner
 from aahp.scenario import MOTION, Scenario
-from aahp.tracking import ScanTracker, wall_images
+from aahp.tracking import scan_tolerance, wall_images
 
 STATUSES = ("driving", "recovering", "reached", "stuck")
 #: With unicycle kinematics the navigator decides again once the robot is within this fraction
@@ -218,18 +216,38 @@ class Navigator:
                 (self.step_time, sc.dwell),
                 sc.margin,
             )
-        predicting = sc.predict in ("auto", "linear")
-        self.tracker = ScanTracker(sc, growth=sc.track_growth) if predicting else None
-        self.replanner = Replanner(sc) if sc.replan == "blocked" and self.reference is not None else None
-        self.current_reference = self.reference
-        self._geometry = (float(sc.lidar[0]), int(sc.lidar[1]))
         self.horizon = self.step_time + sc.dwell
-        self.ticks = 0
+        self._reference = self.reference
+        if isinstance(self._core, _aahp.Navigator):
+            self._core.set_senses(*_senses(sc, self.reference is not None, self.horizon))
 
     @property
     def replans(self) -> int:
         """How often the reference path was re-planned."""
-        return self.replanner.replans if self.replanner is not None else 0
+        return int(getattr(self._core, "replans", 0))
+
+    @property
+    def tracks(self) -> bool:
+        """Whether the scans feed the tracker of moving obstacles (``predict`` "auto" or
+        "linear")."""
+        return bool(getattr(self._core, "tracks", False))
+
+    @property
+    def remembers(self) -> bool:
+        """Whether the scans feed the memory that re-plans the reference path
+        (``replan="blocked"``, for a planner that follows one)."""
+        return bool(getattr(self._core, "remembers", False))
+
+    @property
+    def current_reference(self) -> np.ndarray | None:
+        """The reference path ``(M, 2)`` being followed (after re-plans and :meth:`follow`), or
+        None for a planner that follows none."""
+        if self._reference is None:
+            return None
+        if isinstance(self._core, _aahp.Navigator):
+            ref = self._core.reference()
+            return None if ref is None else np.asarray(ref)
+        return self._reference
 
     @property
     def recoveries(self) -> int:
@@ -246,10 +264,10 @@ class Navigator:
             For anything but a finite (M, 2) array with M >= 1.
         """
         ref = _path(path)
-        if self.current_reference is None:
+        if self._reference is None:
             return
         self._core.set_reference(ref)
-        self.current_reference = ref
+        self._reference = ref
 
     def imaged(self, discs: np.ndarray | None) -> np.ndarray | None:
         """Moving discs plus their mirror images in the mapped walls their course meets
@@ -295,62 +313,24 @@ class Navigator:
         v, w = _pair(velocity, "velocity")
         if scan is None:
             return self._tick(t, (x, y, th), (v, w))
-        # The tracker and the memory take symmetric fans: a fan that is not centred on the
-        # heading is the centred fan of a robot turned by its offset.
-        n = scan.ranges.size
-        fov = scan.fov
-        ranges = scan.ranges if scan.angle_increment > 0 else scan.ranges[::-1]
-        first = scan.angle_min if scan.angle_increment > 0 else scan.angle_min + scan.angle_increment * (n - 1)
-        turned = (x, y, th + first + 0.5 * fov)
-        discs = self.perceive(t, turned, np.ascontiguousarray(ranges), fov)
-        return self._tick(
-            t, (x, y, th), (v, w), ranges=np.ascontiguousarray(ranges), angle_min=first,
-            angle_increment=abs(scan.angle_increment), range_max=scan.range_max, movers=discs,
-        )
+        if not isinstance(self._core, _aahp.Navigator):
+            return self._tick(t, (x, y, th), (v, w), ranges=scan.ranges)
+        out = self._core.tick_scan(t, (x, y, th), (v, w), scan.ranges, scan.angle_min, scan.angle_increment,
+                                   scan.range_max)
+        return Command(*out[:4], out[5], out[4], *out[6:])
 
-    def _fit(self, fov: float, n: int) -> float:
-        """Tracker and memory for scans of ``n`` rays over ``fov`` (a robot's lidar need not be
-        the scenario's: they are rebuilt for the scans the navigator is given). Returns the fan
-        they take: ``fov``, a full turn where float32 angles made it a hair more."""
-        fov = min(fov, 2 * math.pi)
-        if self._geometry == (fov, n):
-            return fov
-        self._geometry = (fov, n)
-        sc = self.scenario
-        if (fov, n) != tuple(sc.lidar):
-            sc = dataclasses.replace(sc, lidar_fov=fov, lidar_rays=n)
-        if self.tracker is not None:
-            self.tracker = ScanTracker(sc, growth=sc.track_growth)
-        if self.replanner is not None:
-            replans = self.replanner.replans
-            self.replanner = Replanner(sc)
-            self.replanner.replans = replans
-        return fov
-
-    def perceive(self, t: float, pose: tuple[float, float, float], ranges: np.ndarray, fov: float) -> np.ndarray | None:
-        """Perception and memory for one scan (``pose``: the scan's centre ray along the
-        heading): the tracked moving discs (with wall images), and a re-planned reference path
-        when the current one is blocked by what the scans have seen."""
-        fov = self._fit(float(fov), int(len(ranges)))
-        if self.replanner is not None and self.current_reference is not None:
-            seen = self.replanner.observe(pose, ranges, fov, t)
-            if self.replanner.blocked(self.current_reference, pose[:2], seen):
-                new = self.replanner.replan(pose[:2], self.ticks, t)
-                if new is not None:
-                    self._core.set_reference(new)
-                    self.current_reference = new
-        if self.tracker is None:
-            return None
-        return self.imaged(self.tracker.update(pose, ranges, fov, t))
+    def perceive(self, t: float, pose: tuple[float, float, float], ranges: np.ndarray, fov: float) -> np.ndarray:
+        """Perception and memory for one scan whose ``ranges`` spread over ``fov`` centred on the
+        heading (the core's ``Navigator::perceive``): the tracked moving discs ``(k, 6)`` (with
+        wall images); the reference path is re-planned when what the scans have shown blocks it."""
+        return self._core.perceive(float(t), pose, np.ascontiguousarray(ranges, dtype=np.float64), float(fov))
 
     def observe(self, t: float, pose: tuple[float, float, float], ranges: np.ndarray, fov: float) -> None:
         """A scan between two decisions (the lidar's rate is higher than the decision rate):
         the tracker takes it too."""
-        if self.tracker is not None:
-            self.tracker.observe(pose, ranges, fov, t)
+        self._core.observe(float(t), pose, np.ascontiguousarray(ranges, dtype=np.float64), float(fov))
 
     def _tick(self, t: float, pose: tuple[float, float, float], velocity: tuple[float, float], **view: Any) -> Command:
-        self.ticks += 1
         v, w, status, goal, jump, reason, decided, braked, safety, choice = self._core.tick(t, pose, velocity, **view)
         return Command(v, w, status, goal, reason, jump, decided, braked, safety, choice)
 
@@ -400,6 +380,37 @@ class _PolicyNavigator:
 
     def last_decision(self) -> tuple[Any, ...]:
         raise _aahp.InvalidValueError("this policy records no candidates")
+
+
+#: Fewest ticks between two re-plans, and the seconds a sensed cell is kept after it was last
+#: seen (``aahp.replan.Replanner``'s defaults).
+REPLAN_INTERVAL = 3
+REPLAN_MEMORY = 30.0
+
+
+def _senses(sc: Scenario, follows: bool, horizon: float) -> tuple[Any, ...]:
+    """The arguments of the core navigator's ``set_senses`` for ``sc``: the tracker with
+    ``predict`` "auto" or "linear" (wall images with "auto", over ``horizon``), the memory and
+    re-plan with ``replan="blocked"`` for a planner that follows a reference path. The same
+    parameters as :class:`aahp.tracking.ScanTracker` and :class:`aahp.replan.Replanner`."""
+    fov, rays = float(sc.lidar[0]), int(sc.lidar[1])
+    tracker = None
+    if sc.predict in ("auto", "linear"):
+        g = sc.track_growth
+        tracker = {"tolerance": scan_tolerance(sc), "growth": math.nan if g is None else float(g)}
+    images = float(horizon) if sc.predict == "auto" else None
+    replan = grid = None
+    if sc.replan == "blocked" and follows:
+        res, margin = sc.astar_grid
+        r = float(sc.robot_radius)
+        ox, oy = sc.world.origin
+        replan = (float(res), (float(ox), float(oy)), max(0.75 * res, 1e-6), 2.0 * r, r + margin,
+                  float(sc.sensor_range), REPLAN_MEMORY, REPLAN_INTERVAL, float(margin), bool(sc.astar_shortcut), r)
+        g_ = sc.world.grid
+        if g_ is not None:
+            grid = (np.ascontiguousarray(g_.occupied, dtype=np.bool_), float(g_.resolution),
+                    (float(g_.origin[0]), float(g_.origin[1])))
+    return (tracker, images, replan, float(sc.sensor_range), fov, rays, grid)
 
 
 def _path(p: Any) -> np.ndarray:

@@ -315,7 +315,7 @@ class _Host:
         self.unicycle = sc.kinematics == "unicycle"
         self.dt = nav.step_time if not self.unicycle else nav.period
         # Jump: the lidar's scans between two decisions (at scan_rate) feed the tracker too.
-        self.sub = min(MAX_SCANS_PER_STEP, max(1, int(math.floor(sc.scan_rate * nav.step_time + 1e-9)))) if nav.tracker is not None else 1
+        self.sub = min(MAX_SCANS_PER_STEP, max(1, int(math.floor(sc.scan_rate * nav.step_time + 1e-9)))) if nav.tracks else 1
         # Unicycle: a scan every this many control periods.
         self.scan_every = max(1, int(round(sc.control_rate / sc.scan_rate)))
 
@@ -327,7 +327,7 @@ class _Host:
 
     def between(self, a: tuple[float, float], b: tuple[float, float, float], t0: float) -> None:
         """Jump kinematics: the scans the tracker takes during a move from ``a`` to ``b``."""
-        if self.nav.tracker is None or not self.scan_only:
+        if not self.nav.tracks or not self.scan_only:
             return
         for k in range(1, self.sub):
             f = k / self.sub
@@ -342,13 +342,12 @@ class _Host:
         if self.scan_only:
             if self.unicycle and tick % self.scan_every:
                 return nav._tick(t, pose, vel)
-            ranges = self.lidar(pose)
-            discs = nav.perceive(t, pose, ranges, self.fov)
+            # Perception, memory and the decision in one core call.
             return nav._tick(
-                t, pose, vel, ranges=ranges, angle_min=-0.5 * self.fov, angle_increment=self.inc,
-                range_max=sc.sensor_range, movers=discs,
+                t, pose, vel, ranges=self.lidar(pose), angle_min=-0.5 * self.fov, angle_increment=self.inc,
+                range_max=sc.sensor_range, perceive=self.fov,
             )
-        if nav.replanner is not None and (not self.unicycle or tick % self.scan_every == 0):
+        if nav.remembers and (not self.unicycle or tick % self.scan_every == 0):
             nav.perceive(t, pose, self.lidar(pose), self.fov)
         discs = nav.imaged(exact_discs(sc, t, nav.step_time, self.movers)) if self.exact_movers else None
         if self.scene is not None:

@@ -1,10 +1,15 @@
 //! Bindings of `aahp_core::navigator`: the robot side of an episode, one call per tick.
 
 use aahp_core::motion::Twist;
-use aahp_core::navigator::{Command, Kinematics, NavConfig, Navigator};
-use aahp_core::planner::{LaserScan, MovingDisc};
+use std::collections::HashMap;
+
+use aahp_core::grid::Grid;
+use aahp_core::navigator::{Command, Kinematics, NavConfig, Navigator, ReplanConfig, SensesConfig};
+use aahp_core::perception::{MemoryConfig, TrackerConfig};
+use aahp_core::planner::{LaserScan, MovingDisc, ReferenceConfig};
 use aahp_core::world::{Pose2, World};
-use numpy::{PyReadonlyArray1, PyReadonlyArray2};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 use crate::errors::{IntoPyResult, UnknownMethodError};
@@ -88,11 +93,223 @@ impl PyNavigator {
         })
     }
 
+    /// Perception and memory from the scans (`Navigator::set_senses`). `tracker`: the tracker's
+    /// parameters by name over the core's defaults, or None (no tracking); `images`: the wall
+    /// images' horizon (s) or None; `replan`: (resolution, origin, tolerance, link, reach,
+    /// lookahead, memory, min_interval, astar_margin, astar_shortcut, robot_radius) or None;
+    /// `grid`: the map's occupancy grid (occupied, resolution, origin) for a grid map.
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    #[pyo3(signature = (tracker, images, replan, range_max, fov, n_rays, grid=None))]
+    fn set_senses(
+        &mut self,
+        tracker: Option<HashMap<String, f64>>,
+        images: Option<f64>,
+        replan: Option<(
+            f64,
+            (f64, f64),
+            f64,
+            f64,
+            f64,
+            f64,
+            f64,
+            u64,
+            f64,
+            bool,
+            f64,
+        )>,
+        range_max: f64,
+        fov: f64,
+        n_rays: usize,
+        grid: Option<(PyReadonlyArray2<'_, bool>, f64, (f64, f64))>,
+    ) -> PyResult<()> {
+        let tracker = match tracker {
+            Some(params) => {
+                let mut config = TrackerConfig::default();
+                let mut params: Vec<_> = params.into_iter().collect();
+                params.sort_by(|a, b| a.0.cmp(&b.0));
+                for (k, v) in params {
+                    config.set(&k, v).py()?;
+                }
+                Some(config)
+            }
+            None => None,
+        };
+        let grid = match grid {
+            Some((occ, res, origin)) => {
+                let a = occ.as_array();
+                let (rows, cols) = a.dim();
+                Some(
+                    Grid::new(
+                        rows,
+                        cols,
+                        a.iter().copied().collect(),
+                        res,
+                        [origin.0, origin.1],
+                    )
+                    .py()?,
+                )
+            }
+            None => None,
+        };
+        let replan = replan.map(
+            |(
+                resolution,
+                origin,
+                tolerance,
+                link,
+                reach,
+                lookahead,
+                memory,
+                min_interval,
+                margin,
+                shortcut,
+                robot_radius,
+            )| {
+                ReplanConfig {
+                    memory: MemoryConfig {
+                        resolution,
+                        origin: [origin.0, origin.1],
+                        tolerance,
+                        link,
+                        reach,
+                        lookahead,
+                        memory,
+                    },
+                    min_interval,
+                    reference: ReferenceConfig {
+                        resolution,
+                        margin,
+                        shortcut,
+                    },
+                    robot_radius,
+                    grid,
+                }
+            },
+        );
+        self.inner
+            .set_senses(SensesConfig {
+                tracker,
+                images,
+                replan,
+                range_max,
+                geometry: (fov, n_rays),
+            })
+            .py()
+    }
+
+    /// Perception and memory for one scan centred on the heading (`ranges` over `fov`); the
+    /// tracked moving discs `(k, 6)`.
+    fn perceive<'py>(
+        &mut self,
+        py: Python<'py>,
+        t: f64,
+        pose: (f64, f64, f64),
+        ranges: PyReadonlyArray1<'py, f64>,
+        fov: f64,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let w = self.world.get().world();
+        let d = self
+            .inner
+            .perceive(
+                w,
+                t,
+                Pose2::new(pose.0, pose.1, pose.2),
+                ranges.as_slice()?,
+                fov,
+            )
+            .py()?;
+        Ok(crate::perception::disc_array(py, &d))
+    }
+
+    /// A scan between two decisions, for the tracker.
+    fn observe(
+        &mut self,
+        t: f64,
+        pose: (f64, f64, f64),
+        ranges: PyReadonlyArray1<'_, f64>,
+        fov: f64,
+    ) -> PyResult<()> {
+        let w = self.world.get().world();
+        self.inner
+            .observe(
+                w,
+                t,
+                Pose2::new(pose.0, pose.1, pose.2),
+                ranges.as_slice()?,
+                fov,
+            )
+            .py()
+    }
+
+    /// One tick from a new scan in the LaserScan convention (any fan): perception, memory and
+    /// the tick (`Navigator::tick_scan`).
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (t, pose, velocity, ranges, angle_min, angle_increment, range_max, movers=None))]
+    fn tick_scan(
+        &mut self,
+        t: f64,
+        pose: (f64, f64, f64),
+        velocity: (f64, f64),
+        ranges: PyReadonlyArray1<'_, f64>,
+        angle_min: f64,
+        angle_increment: f64,
+        range_max: f64,
+        movers: Option<PyReadonlyArray2<'_, f64>>,
+    ) -> PyResult<TickOut> {
+        let d = discs(movers)?;
+        let scan = LaserScan {
+            angle_min,
+            angle_increment,
+            ranges: ranges.as_slice()?,
+            range_max,
+        };
+        let w = self.world.get().world();
+        let c = self
+            .inner
+            .tick_scan(
+                w,
+                t,
+                Pose2::new(pose.0, pose.1, pose.2),
+                Twist::new(velocity.0, velocity.1),
+                scan,
+                &d,
+            )
+            .py()?;
+        Ok(out(&c, &self.inner))
+    }
+
+    /// Re-plans of the reference path so far.
+    #[getter]
+    fn replans(&self) -> usize {
+        self.inner.replans()
+    }
+
+    /// Whether the scans feed a tracker.
+    #[getter]
+    fn tracks(&self) -> bool {
+        self.inner.tracks()
+    }
+
+    /// Whether the scans feed a memory that re-plans.
+    #[getter]
+    fn remembers(&self) -> bool {
+        self.inner.remembers()
+    }
+
+    /// The reference path `(M, 2)` being followed, or None.
+    fn reference<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
+        self.inner
+            .reference()
+            .map(|p| Array2::from_shape_fn((p.len(), 2), |(i, j)| p[i][j]).into_pyarray(py))
+    }
+
     /// One tick. Exactly one view: `scene` (the exact simulated world), `exact=True` (the
     /// planner's own map), `ranges` (a new scan: LaserScan convention), or none (between scans).
-    /// `movers`: (n, 5) or (n, 6) moving discs.
+    /// `movers`: (n, 5) or (n, 6) moving discs. With `ranges` and `perceive` (the fan, rad, of
+    /// a scan centred on the heading), perception and memory take the scan first and the tracked
+    /// discs join `movers`.
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (t, pose, velocity, scene=None, exact=false, ranges=None, angle_min=0.0, angle_increment=0.0, range_max=0.0, movers=None))]
+    #[pyo3(signature = (t, pose, velocity, scene=None, exact=false, ranges=None, angle_min=0.0, angle_increment=0.0, range_max=0.0, movers=None, perceive=None))]
     fn tick(
         &mut self,
         t: f64,
@@ -105,10 +322,15 @@ impl PyNavigator {
         angle_increment: f64,
         range_max: f64,
         movers: Option<PyReadonlyArray2<'_, f64>>,
+        perceive: Option<f64>,
     ) -> PyResult<TickOut> {
         let pose = Pose2::new(pose.0, pose.1, pose.2);
         let vel = Twist::new(velocity.0, velocity.1);
-        let discs: Vec<MovingDisc> = discs(movers)?;
+        let mut discs: Vec<MovingDisc> = discs(movers)?;
+        if let (Some(fov), Some(r)) = (perceive, ranges.as_ref()) {
+            let w = self.world.get().world();
+            discs.extend(self.inner.perceive(w, t, pose, r.as_slice()?, fov).py()?);
+        }
         let nav = &mut self.inner;
         let c = match (scene, ranges) {
             (Some(sc), _) => sc.with(|env| {
@@ -149,7 +371,7 @@ impl PyNavigator {
     /// Give the planner a new reference path (a re-plan).
     fn set_reference(&mut self, points: PyReadonlyArray2<'_, f64>) -> PyResult<()> {
         let pts = rows::<2>(&points, "reference")?;
-        self.inner.planner_mut().set_reference(pts).py()
+        self.inner.set_reference(pts).py()
     }
 
     /// Recoveries so far.

@@ -17,7 +17,7 @@ use crate::planner::{discs, rows};
 use crate::world::PyWorld;
 
 /// `(n, 6)` rows `(cx, cy, vx, vy, radius, growth)`.
-fn disc_array<'py>(py: Python<'py>, d: &[MovingDisc]) -> Bound<'py, PyArray2<f64>> {
+pub(crate) fn disc_array<'py>(py: Python<'py>, d: &[MovingDisc]) -> Bound<'py, PyArray2<f64>> {
     Array2::from_shape_fn((d.len(), 6), |(i, j)| {
         let m = &d[i];
         [

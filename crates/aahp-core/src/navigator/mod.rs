@@ -17,13 +17,19 @@
 //!    the commanded arc, held until the base could stop, would bring the robot's disc within its
 //!    radius of what it knows (the chord the planner checked and the arc the base drives differ).
 //!
-//! Perception (the tracker of moving obstacles) and memory (the seen cells, the re-planned A*
-//! path) feed the planner through the discs and the reference path ([`Navigator::planner_mut`]).
+//! Before them, with [`Navigator::set_senses`], **perception and memory** ([`senses`]): each scan
+//! feeds the tracker of moving obstacles (its moving discs join the planner's) and the memory of
+//! what the scans have shown (the A* path is re-planned when that blocks it).
+//! [`Navigator::tick_scan`] is the whole robot side of a tick with a new scan.
 
 use crate::error::{Error, Result};
 use crate::motion::{self, TrackConfig, Twist, UnicycleLimits};
 use crate::planner::{LaserScan, Method, MovingDisc, Planner, ScanMode, Sensed, Step, StepStatus};
-use crate::world::{wrap_angle, Pose2, ScanCloud};
+use crate::world::{wrap_angle, Pose2, ScanCloud, World};
+
+pub mod senses;
+use senses::Senses;
+pub use senses::{ReplanConfig, SensesConfig};
 
 /// How the robot moves.
 #[derive(Debug, Clone, PartialEq)]
@@ -227,6 +233,27 @@ pub struct Navigator {
     /// between scans, and the link gap they were built with.
     cloud: Option<ScanCloud>,
     cloud_gap: f64,
+    /// Perception and memory, when set ([`Navigator::set_senses`]).
+    senses: Option<Senses>,
+    /// Ticks so far (the re-plan rate bound counts them).
+    ticks: u64,
+    /// A scan centred on the heading ([`Navigator::tick_scan`]).
+    centred: Vec<f64>,
+}
+
+/// A tick's time: finite, never before the last tick's.
+fn check_tick_time(t: f64, last: Option<f64>) -> Result<()> {
+    if !t.is_finite() {
+        return Err(Error::InvalidValue(format!("time must be finite, got {t}")));
+    }
+    if let Some(t0) = last {
+        if t < t0 {
+            return Err(Error::InvalidValue(format!(
+                "time went backwards: {t} s after {t0} s"
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Distance (m) the guard's samples along the commanded arc are apart, as a fraction of the
@@ -274,7 +301,138 @@ impl Navigator {
             recoveries: 0,
             cloud: None,
             cloud_gap: 0.0,
+            senses: None,
+            ticks: 0,
+            centred: Vec::new(),
         })
+    }
+
+    /// Perceive and remember from the scans: the tracker of moving obstacles, the memory of what
+    /// the scans have shown and the re-plan around it ([`senses`]).
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for a bad parameter.
+    pub fn set_senses(&mut self, cfg: SensesConfig) -> Result<()> {
+        self.senses = Some(Senses::new(cfg)?);
+        Ok(())
+    }
+
+    /// Whether the scans feed a tracker of moving obstacles.
+    pub fn tracks(&self) -> bool {
+        self.senses.as_ref().is_some_and(Senses::tracks)
+    }
+
+    /// Whether the scans feed a memory that re-plans the reference path.
+    pub fn remembers(&self) -> bool {
+        self.senses.as_ref().is_some_and(Senses::remembers)
+    }
+
+    /// Re-plans of the reference path so far.
+    pub fn replans(&self) -> usize {
+        self.senses.as_ref().map_or(0, |s| s.replans)
+    }
+
+    /// The reference path the planner follows, if it follows one.
+    pub fn reference(&self) -> Option<&[[f64; 2]]> {
+        self.planner.reference()
+    }
+
+    /// Follow a new reference path (a re-plan or a global plan given by the host).
+    ///
+    /// # Errors
+    /// As [`Planner::set_reference`].
+    pub fn set_reference(&mut self, points: Vec<[f64; 2]>) -> Result<()> {
+        self.planner.set_reference(points)
+    }
+
+    /// Perception and memory for one scan taken at `t` from `pose`, its `ranges` spread evenly
+    /// over `fov` centred on the heading, on the map `map` the robot was given: the moving discs
+    /// the tracker sees (empty without senses); a re-planned reference path goes to the planner.
+    ///
+    /// # Errors
+    /// As [`crate::perception::Memory::observe`] and [`crate::perception::Perception::update`]
+    /// (a wrong number of ranges, a NaN or negative range, a non-finite time or pose).
+    pub fn perceive(
+        &mut self,
+        map: &World,
+        t: f64,
+        pose: Pose2,
+        ranges: &[f64],
+        fov: f64,
+    ) -> Result<Vec<MovingDisc>> {
+        let Some(senses) = self.senses.as_mut() else {
+            return Ok(Vec::new());
+        };
+        let (discs, path) = senses.perceive(
+            map,
+            t,
+            pose,
+            ranges,
+            fov,
+            self.planner.reference(),
+            self.goal,
+            self.ticks,
+        )?;
+        if let Some(p) = path {
+            self.planner.set_reference(p)?;
+        }
+        Ok(discs)
+    }
+
+    /// A scan between two decisions (jump kinematics: the lidar scans while the robot moves):
+    /// the tracker takes it too. Arguments as [`Navigator::perceive`].
+    ///
+    /// # Errors
+    /// [`Error::Shape`] for a field of view other than the last decision's scan's.
+    pub fn observe(
+        &mut self,
+        map: &World,
+        t: f64,
+        pose: Pose2,
+        ranges: &[f64],
+        fov: f64,
+    ) -> Result<()> {
+        match self.senses.as_mut() {
+            Some(s) => s.observe(map, t, pose, ranges, fov),
+            None => Ok(()),
+        }
+    }
+
+    /// The whole robot side of a tick with a new scan (`sensor_msgs/LaserScan` convention, any
+    /// fan): perception and memory on the centred fan ([`Navigator::perceive`]), then
+    /// [`Navigator::tick`] from the scan with the tracked discs and `movers`.
+    ///
+    /// # Errors
+    /// As [`senses::centred`], [`Navigator::perceive`] and [`Navigator::tick`].
+    pub fn tick_scan(
+        &mut self,
+        map: &World,
+        t: f64,
+        pose: Pose2,
+        velocity: Twist,
+        scan: LaserScan<'_>,
+        movers: &[MovingDisc],
+    ) -> Result<Command> {
+        let mut ranges = std::mem::take(&mut self.centred);
+        let out = (|| {
+            let (turned, first, fov) = senses::centred(pose, &scan, &mut ranges)?;
+            let mut discs = movers.to_vec();
+            if self.senses.is_some() {
+                // Checked here as the tick checks it: perception must not see a bad state first.
+                check_tick_time(t, self.last_t)?;
+                motion::check_state(pose, velocity)?;
+                discs.extend(self.perceive(map, t, turned, &ranges, fov)?);
+            }
+            let view = View::Scan(LaserScan {
+                angle_min: first,
+                angle_increment: scan.angle_increment.abs(),
+                ranges: &ranges,
+                range_max: scan.range_max,
+            });
+            self.tick::<World>(t, pose, velocity, view, &discs)
+        })();
+        self.centred = ranges;
+        out
     }
 
     /// The planner (for its last decision's candidates, or a new reference path).
@@ -316,6 +474,11 @@ impl Navigator {
         self.last_step = None;
         self.recoveries = 0;
         self.cloud = None;
+        self.ticks = 0;
+        if let Some(s) = self.senses.as_mut() {
+            // Rebuilding what was valid when it was set cannot fail.
+            let _ = s.reset();
+        }
     }
 
     /// One control tick.
@@ -338,16 +501,8 @@ impl Navigator {
         view: View<'_, S>,
         movers: &[MovingDisc],
     ) -> Result<Command> {
-        if !t.is_finite() {
-            return Err(Error::InvalidValue(format!("time must be finite, got {t}")));
-        }
-        if let Some(t0) = self.last_t {
-            if t < t0 {
-                return Err(Error::InvalidValue(format!(
-                    "time went backwards: {t} s after {t0} s"
-                )));
-            }
-        }
+        self.ticks += 1;
+        check_tick_time(t, self.last_t)?;
         motion::check_state(pose, velocity)?;
         let dt = self.last_t.map_or(0.0, |t0| t - t0);
         self.last_t = Some(t);

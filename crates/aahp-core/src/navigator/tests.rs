@@ -333,3 +333,221 @@ fn a_pose_jump_gives_the_safe_command_and_a_new_decision() {
     assert!(c.decided, "decides from the new pose");
     assert!(c.local_goal.unwrap()[0] > 6.0);
 }
+
+/// A planner following the straight A*-like path `start -> goal` (the map has no obstacles).
+fn aahp_on_path(path: Vec<[f64; 2]>) -> Planner {
+    let goal = *path.last().unwrap();
+    let m = Method::Aahp(AahpConfig::default());
+    Planner::new(sensor(), m, goal, Some(path)).unwrap()
+}
+
+fn senses(replan: bool) -> SensesConfig {
+    use crate::perception::{MemoryConfig, TrackerConfig};
+    use crate::planner::ReferenceConfig;
+    let s = sensor();
+    SensesConfig {
+        tracker: Some(TrackerConfig::default()),
+        images: Some(0.5),
+        replan: replan.then_some(ReplanConfig {
+            memory: MemoryConfig {
+                resolution: 0.1,
+                origin: [0.0, 0.0],
+                tolerance: 0.075,
+                link: 0.6,
+                reach: 0.55,
+                lookahead: s.range,
+                memory: 30.0,
+            },
+            min_interval: 3,
+            reference: ReferenceConfig {
+                resolution: 0.1,
+                margin: 0.25,
+                shortcut: true,
+            },
+            robot_radius: 0.3,
+            grid: None,
+        }),
+        range_max: s.range,
+        geometry: (s.lidar_fov, s.lidar_rays),
+    }
+}
+
+/// The map the robot was given knows nothing; the truth has a wall across the straight path.
+/// The first scan that shows the wall re-plans the reference path round it, in the core.
+#[test]
+fn a_scan_that_shows_an_unknown_wall_re_plans_the_path_round_it() {
+    let map = World::new([20.0, 10.0], &[]).unwrap();
+    let wall = Obstacle::Rect {
+        min: [6.0, 2.0],
+        max: [6.1, 8.0],
+    };
+    let truth = World::new([20.0, 10.0], &[wall]).unwrap();
+    let path = vec![[2.0, 5.0], [18.0, 5.0]];
+    let mut nav = Navigator::new(
+        aahp_on_path(path.clone()),
+        config(Kinematics::Jump { speed: 1.0 }),
+        [18.0, 5.0],
+    )
+    .unwrap();
+    nav.set_senses(senses(true)).unwrap();
+    assert!(nav.tracks() && nav.remembers());
+    let s = sensor();
+    let mut ranges = vec![0.0; s.lidar_rays];
+    // Far from the wall (beyond the lidar): nothing to re-plan.
+    let far = Pose2::new(2.0, 5.0, 0.0);
+    truth.scan(far, s.lidar_fov, s.range, &mut ranges);
+    let scan = LaserScan {
+        angle_min: -0.5 * s.lidar_fov,
+        angle_increment: s.lidar_fov / (s.lidar_rays - 1) as f64,
+        ranges: &ranges,
+        range_max: s.range,
+    };
+    nav.tick_scan(&map, 0.0, far, Twist::ZERO, scan, &[])
+        .unwrap();
+    assert_eq!(nav.replans(), 0);
+    assert_eq!(nav.reference().unwrap(), &path[..]);
+    // 1.5 m before it: the whole wall is in range, across the path, and A* goes round its end.
+    let near = Pose2::new(4.5, 5.0, 0.0);
+    let mut seen = vec![0.0; s.lidar_rays];
+    truth.scan(near, s.lidar_fov, s.range, &mut seen);
+    let scan = LaserScan {
+        ranges: &seen,
+        ..scan
+    };
+    nav.tick_scan(&map, 1.0, near, Twist::ZERO, scan, &[])
+        .unwrap();
+    assert_eq!(nav.replans(), 1);
+    let new = nav.reference().unwrap();
+    assert_eq!(new.last(), Some(&[18.0, 5.0]));
+    let detour = new
+        .iter()
+        .map(|p| (p[1] - 5.0).abs())
+        .fold(0.0_f64, f64::max);
+    assert!(
+        detour > 3.0 - 0.3,
+        "the new path passes the wall's end: {new:?}"
+    );
+    for w in new.windows(2) {
+        assert!(truth.segment_clearance(w[0], w[1]) > 0.3, "{new:?}");
+    }
+}
+
+/// A fan given in any convention (not centred, decreasing angles) is the centred fan of a robot
+/// turned by its offset: `tick_scan` perceives and decides as `perceive` on the centred fan
+/// followed by `tick` on the scan as given.
+#[test]
+fn tick_scan_is_perceive_on_the_centred_fan_then_tick() {
+    let map = World::new([20.0, 20.0], &[]).unwrap();
+    let walker = |t: f64| Obstacle::Circle {
+        center: [4.5, 8.5 + 0.5 * t],
+        radius: 0.3,
+    };
+    let goal = [16.0, 10.0];
+    let path = vec![[2.0, 10.0], goal];
+    let make = || {
+        let mut n = Navigator::new(aahp_on_path(path.clone()), config(unicycle()), goal).unwrap();
+        n.set_senses(senses(false)).unwrap();
+        n
+    };
+    let (mut a, mut b) = (make(), make());
+    let s = sensor();
+    let inc = s.lidar_fov / (s.lidar_rays - 1) as f64;
+    let mut pose = Pose2::new(2.0, 10.0, 0.2);
+    let mut vel = Twist::ZERO;
+    let mut moving = 0;
+    for k in 0..40 {
+        let t = 0.1 * k as f64;
+        let truth = World::new([20.0, 20.0], &[walker(t)]).unwrap();
+        let mut centred = vec![0.0; s.lidar_rays];
+        truth.scan(pose, s.lidar_fov, s.range, &mut centred);
+        // The same rays, last first, from an angle_min of +fov/2: a decreasing fan.
+        let reversed: Vec<f64> = centred.iter().rev().copied().collect();
+        let given = LaserScan {
+            angle_min: 0.5 * s.lidar_fov,
+            angle_increment: -inc,
+            ranges: &reversed,
+            range_max: s.range,
+        };
+        let ca = a.tick_scan(&map, t, pose, vel, given, &[]).unwrap();
+        let discs = b.perceive(&map, t, pose, &centred, s.lidar_fov).unwrap();
+        moving += usize::from(!discs.is_empty());
+        let scan = LaserScan {
+            angle_min: -0.5 * s.lidar_fov,
+            angle_increment: inc,
+            ranges: &centred,
+            range_max: s.range,
+        };
+        let cb = b
+            .tick::<World>(t, pose, vel, View::Scan(scan), &discs)
+            .unwrap();
+        // The decreasing fan's first angle, summed back, differs from -fov/2 by rounding only.
+        assert!(
+            (ca.v - cb.v).abs() < 1e-9 && (ca.w - cb.w).abs() < 1e-9,
+            "{ca:?} vs {cb:?}"
+        );
+        assert_eq!(ca.status, cb.status);
+        vel = Twist::new(ca.v, ca.w);
+        pose = crate::motion::integrate(pose, vel, 0.1);
+    }
+    assert!(
+        moving > 10,
+        "the walker is tracked as moving in {moving} of 40 scans"
+    );
+}
+
+/// Bad scans and states are refused before perception sees them: nothing is lost.
+#[test]
+fn bad_scans_are_refused_before_perception() {
+    let map = World::new([20.0, 20.0], &[]).unwrap();
+    let goal = [16.0, 10.0];
+    let mut nav = Navigator::new(
+        aahp_on_path(vec![[2.0, 10.0], goal]),
+        config(unicycle()),
+        goal,
+    )
+    .unwrap();
+    nav.set_senses(senses(true)).unwrap();
+    let s = sensor();
+    let pose = Pose2::new(2.0, 10.0, 0.0);
+    let ranges = vec![f64::INFINITY; s.lidar_rays];
+    let scan = LaserScan {
+        angle_min: -0.5 * s.lidar_fov,
+        angle_increment: s.lidar_fov / (s.lidar_rays - 1) as f64,
+        ranges: &ranges,
+        range_max: s.range,
+    };
+    nav.tick_scan(&map, 1.0, pose, Twist::ZERO, scan, &[])
+        .unwrap();
+    let empty = LaserScan {
+        ranges: &[],
+        ..scan
+    };
+    assert!(matches!(
+        nav.tick_scan(&map, 1.1, pose, Twist::ZERO, empty, &[]),
+        Err(Error::Shape(_))
+    ));
+    let too_wide = LaserScan {
+        angle_increment: 0.1,
+        ..scan
+    };
+    assert!(matches!(
+        nav.tick_scan(&map, 1.1, pose, Twist::ZERO, too_wide, &[]),
+        Err(Error::InvalidValue(_))
+    ));
+    assert!(matches!(
+        nav.tick_scan(&map, 0.5, pose, Twist::ZERO, scan, &[]),
+        Err(Error::InvalidValue(_))
+    ));
+    let nan_pose = Pose2::new(f64::NAN, 10.0, 0.0);
+    assert!(nav
+        .tick_scan(&map, 1.2, nan_pose, Twist::ZERO, scan, &[])
+        .is_err());
+    // A field of view between decisions other than the tracker's is a shape error.
+    assert!(matches!(
+        nav.observe(&map, 1.3, pose, &ranges, 1.0),
+        Err(Error::Shape(_))
+    ));
+    // Still the same navigator: the next good scan is taken.
+    nav.tick_scan(&map, 1.4, pose, Twist::ZERO, scan, &[])
+        .unwrap();
+}

@@ -245,39 +245,70 @@ impl Memory {
                 }
             }
         }
-        // The path's points hashed into square buckets of side `reach`: a chord tests only the
-        // points of the buckets its box, grown by `reach`, covers (the same predicate as testing
-        // every point against every chord, in time linear in their numbers).
-        let side = c.reach.max(1e-9);
-        let key = |p: [f64; 2]| ((p[0] / side).floor() as i64, (p[1] / side).floor() as i64);
-        let mut buckets: std::collections::HashMap<(i64, i64), Vec<usize>> =
-            std::collections::HashMap::new();
-        for (i, p) in pts.iter().enumerate() {
-            buckets.entry(key(*p)).or_default().push(i);
-        }
-        for ch in chords {
-            let (a, b) = ([ch[0], ch[1]], [ch[2], ch[3]]);
-            let lo = key([a[0].min(b[0]) - c.reach, a[1].min(b[1]) - c.reach]);
-            let hi = key([a[0].max(b[0]) + c.reach, a[1].max(b[1]) + c.reach]);
-            if (hi.0 - lo.0 + 1) * (hi.1 - lo.1 + 1) > 4 * pts.len() as i64 {
-                // A chord much longer than the path's extent: test every point.
-                if pts.iter().any(|p| near(a, b, *p, c.reach)) {
-                    return Ok(true);
-                }
-                continue;
-            }
-            for i in lo.0..=hi.0 {
-                for j in lo.1..=hi.1 {
-                    if let Some(ids) = buckets.get(&(i, j)) {
-                        if ids.iter().any(|&k| near(a, b, pts[k], c.reach)) {
-                            return Ok(true);
-                        }
-                    }
-                }
-            }
-        }
-        Ok(false)
+        Ok(any_near(&pts, chords, c.reach))
     }
+}
+
+/// Whether any of `pts` (not empty) lies within `reach` of any chord `[x0, y0, x1, y1]`.
+pub(crate) fn any_near(pts: &[[f64; 2]], chords: &[[f64; 4]], reach: f64) -> bool {
+    // The points in square buckets over their bounding box (a dense grid, counts then
+    // offsets): a chord tests only the points of the buckets its box, grown by `reach`, covers,
+    // and a chord whose grown box misses the points' box tests none (the same predicate as
+    // testing every point against every chord, in time linear in their numbers). Any side > 0
+    // gives the same answer: at least `reach`, and coarse enough for at most 512 buckets along
+    // either axis.
+    let Some(&first) = pts.first() else {
+        return false;
+    };
+    let (mut b0, mut b1) = (first, first);
+    for p in pts {
+        b0 = [b0[0].min(p[0]), b0[1].min(p[1])];
+        b1 = [b1[0].max(p[0]), b1[1].max(p[1])];
+    }
+    let extent = (b1[0] - b0[0]).max(b1[1] - b0[1]);
+    let side = reach.max(extent / 512.0).max(1e-9);
+    let key = |p: [f64; 2]| ((p[0] / side).floor() as i64, (p[1] / side).floor() as i64);
+    let keys: Vec<(i64, i64)> = pts.iter().map(|p| key(*p)).collect();
+    let (mut k0, mut k1) = (keys[0], keys[0]);
+    for &(i, j) in &keys {
+        k0 = (k0.0.min(i), k0.1.min(j));
+        k1 = (k1.0.max(i), k1.1.max(j));
+    }
+    let (nx, ny) = ((k1.0 - k0.0 + 1) as usize, (k1.1 - k0.1 + 1) as usize);
+    let slot = |i: i64, j: i64| (i - k0.0) as usize * ny + (j - k0.1) as usize;
+    let mut start = vec![0usize; nx * ny + 1];
+    for &(i, j) in &keys {
+        start[slot(i, j) + 1] += 1;
+    }
+    for b in 1..start.len() {
+        start[b] += start[b - 1];
+    }
+    let mut fill = start.clone();
+    let mut order = vec![0usize; pts.len()];
+    for (n, &(i, j)) in keys.iter().enumerate() {
+        let b = slot(i, j);
+        order[fill[b]] = n;
+        fill[b] += 1;
+    }
+    for ch in chords {
+        let (a, b) = ([ch[0], ch[1]], [ch[2], ch[3]]);
+        let lo = key([a[0].min(b[0]) - reach, a[1].min(b[1]) - reach]);
+        let hi = key([a[0].max(b[0]) + reach, a[1].max(b[1]) + reach]);
+        let (i0, j0) = (lo.0.max(k0.0), lo.1.max(k0.1));
+        let (i1, j1) = (hi.0.min(k1.0), hi.1.min(k1.1));
+        for i in i0..=i1 {
+            for j in j0..=j1 {
+                let s = slot(i, j);
+                if order[start[s]..start[s + 1]]
+                    .iter()
+                    .any(|&k| near(a, b, pts[k], reach))
+                {
+                    return true;
+                }
+            }
+        }
+    }
+    false
 }
 
 /// Whether `p` lies within `reach` of the segment `a b`.

@@ -452,3 +452,38 @@ fn sample_ahead(path: &[[f64; 2]], resolution: f64, lookahead: f64) -> Vec<[f64;
     }
     pts
 }
+
+mod any_near_cases {
+    use super::memory::any_near;
+    use proptest::prelude::*;
+
+    fn brute(pts: &[[f64; 2]], chords: &[[f64; 4]], reach: f64) -> bool {
+        chords.iter().any(|c| {
+            pts.iter().any(|p| {
+                let (a, b) = ([c[0], c[1]], [c[2], c[3]]);
+                let ab = [b[0] - a[0], b[1] - a[1]];
+                let l2 = (ab[0] * ab[0] + ab[1] * ab[1]).max(1e-18);
+                let u = (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / l2).clamp(0.0, 1.0);
+                let q = [a[0] + u * ab[0], a[1] + u * ab[1]];
+                (p[0] - q[0]).hypot(p[1] - q[1]) <= reach
+            })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+        /// The bucketed test is the all-pairs predicate, for any points, chords and reach
+        /// (reach 0 included: only exact hits count).
+        #[test]
+        fn buckets_agree_with_all_pairs(
+            pts in prop::collection::vec((-3.0f64..3.0, -3.0f64..3.0), 0..12),
+            chords in prop::collection::vec((-3.0f64..3.0, -3.0f64..3.0, -1.0f64..1.0, -1.0f64..1.0), 0..4),
+            reach in prop_oneof![Just(0.0), 0.0f64..0.8, 0.8f64..4.0],
+        ) {
+            let pts: Vec<[f64; 2]> = pts.into_iter().map(|(x, y)| [x, y]).collect();
+            let chords: Vec<[f64; 4]> =
+                chords.into_iter().map(|(x, y, dx, dy)| [x, y, x + dx, y + dy]).collect();
+            prop_assert_eq!(any_near(&pts, &chords, reach), brute(&pts, &chords, reach));
+        }
+    }
+}

@@ -227,6 +227,11 @@ impl Planner {
         &self.scan
     }
 
+    /// The reference path being followed, if the planner follows one.
+    pub fn reference(&self) -> Option<&[[f64; 2]]> {
+        self.tracker.as_ref().map(PathTracker::points)
+    }
+
     /// Replace the reference path (after a replan); the tracker starts from its beginning.
     ///
     /// # Errors
