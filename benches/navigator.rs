@@ -15,6 +15,8 @@
 //!   (`Navigator::tick_scan` with perception and memory: the tracker, the memory of unexplained
 //!   hits and the blocked-path test, then the tick), along a drive up the field at 1 m/s with a
 //!   scan every 0.1 s (60 scans; the navigator starts again at the end of the drive);
+//! - `navigator/poles/tick_track`: the same without the memory (tracking only: no blocked-path
+//!   test, no re-plan);
 //! - `navigator/poles/perceive`: perception and memory alone on the same drive
 //!   (`Navigator::perceive`).
 //!
@@ -217,11 +219,31 @@ fn bench(c: &mut Criterion) {
         ranges: &drive[k].1,
         range_max: s.range,
     };
-    let fresh = || {
+    let fresh_with = |replan: bool| {
         let mut nav = Navigator::new(planner(), config(), [4.0, 14.0]).expect("valid");
-        nav.set_senses(senses()).expect("valid");
+        let mut cfg = senses();
+        if !replan {
+            cfg.replan = None;
+        }
+        nav.set_senses(cfg).expect("valid");
         nav
     };
+    let fresh = || fresh_with(true);
+    g.bench_function("tick_track", |b| {
+        let mut nav = fresh_with(false);
+        let mut k = 0;
+        b.iter(|| {
+            let i = k % drive.len();
+            if i == 0 {
+                nav = fresh_with(false);
+            }
+            k += 1;
+            let c = nav
+                .tick_scan(&map, 0.1 * i as f64, drive[i].0, vel, drive_scan(i), &[])
+                .expect("a command");
+            black_box(c)
+        })
+    });
     g.bench_function("tick_full", |b| {
         let mut nav = fresh();
         let mut k = 0;

@@ -65,6 +65,49 @@ def test_simulate_is_a_host_of_the_same_navigator() -> None:
     np.testing.assert_allclose(pose[:2], res.path[-1], atol=1e-9)
 
 
+def test_simulate_and_a_host_of_its_own_agree_with_tracking_and_re_planning_on() -> None:
+    # Perception and memory run inside the core navigator: simulate (the centred fan it scans)
+    # and a host that gives LaserScans take the same path through it, re-plans included.
+    w = aahp.World(size=(12.0, 8.0))
+    sc = aahp.Scenario(w, start=(1.0, 4.0, 0.0), goal=(11.0, 4.0), robot_radius=0.3, sensor_range=3.5,
+                       step_length=0.5, sensing="scan", kinematics="unicycle", replan="blocked",
+                       unknown=[aahp.Rect(5.0, 2.0, 5.3, 6.5)])
+    res = aahp.simulate(sc, "aahp")
+    assert res.outcome == "reached" and res.replans >= 1 and res.collisions == 0
+    truth = aahp.World(size=(12.0, 8.0), obstacles=[aahp.Rect(5.0, 2.0, 5.3, 6.5)])
+    nav = aahp.Navigator(sc, "aahp")
+    assert nav.tracks and nav.remembers
+    pose, vel, t = sc.start, (0.0, 0.0), 0.0
+    fov, n = sc.lidar
+    dt = 1.0 / sc.control_rate
+    poses = [pose]
+    for k in range(len(res.path) + 5):
+        scan = None
+        if k % 2 == 0:
+            scan = aahp.LaserScan(truth.scan(pose, fov, n, sc.sensor_range), -0.5 * fov, fov / (n - 1), sc.sensor_range)
+        cmd = nav.tick(t, pose, vel, scan)
+        if cmd.status in ("reached", "stuck"):
+            break
+        t += dt
+        vel = (cmd.v, cmd.w)
+        pose = aahp._aahp.unicycle_integrate(pose, vel, dt)
+        poses.append(pose)
+    assert cmd.status == "reached" and nav.replans == res.replans
+    np.testing.assert_allclose(np.asarray(poses)[:, :2], res.path, atol=1e-6)
+    np.testing.assert_array_equal(nav.current_reference, res.reference_path)
+
+
+def test_the_tracker_takes_parameters_by_name() -> None:
+    sc = scenario()
+    aahp.Navigator(sc, "aahp", tracker={"noise": 0.03, "min_hits": 4})
+    with pytest.raises(aahp.UnknownMethodError, match="unknown tracker parameter"):
+        aahp.Navigator(sc, "aahp", tracker={"no_such_parameter": 1.0})
+    with pytest.raises(aahp.InvalidValueError):
+        aahp.Navigator(sc, "aahp", tracker={"noise": float("nan")})
+    with pytest.raises(aahp.InvalidValueError, match="expected a number"):
+        aahp.Navigator(sc, "aahp", tracker={"noise": "small"})  # type: ignore[dict-item]
+
+
 def test_jump_kinematics_give_the_pose_and_need_a_scan_every_tick() -> None:
     sc = scenario("jump")
     nav = aahp.Navigator(sc, "aahp")

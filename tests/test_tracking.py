@@ -76,7 +76,7 @@ def test_two_walkers_passing_close_keep_their_own_tracks() -> None:
 def test_a_box_the_map_does_not_know_stops_being_tracked_once_it_has_settled() -> None:
     w = aahp.World(size=(20.0, 20.0))
     t = _tracker(w)
-    box = aahp.Rect(5.0, 9.0, 6.0, 11.0)
+    box = aahp.Rect(5.0, 9.6, 5.6, 10.4)  # walker-sized (a larger box is structure: never tracked)
     counts, discs = [], []
     pose = (2.0, 10.0, 0.0)  # the robot waits in front of it
     for k in range(26):
@@ -156,11 +156,12 @@ def test_bad_track_growth_is_a_scenario_error(bad) -> None:
 
 
 def test_dodging_walkers_in_view_is_waiting_not_a_loop() -> None:
-    # Corridor seed 14: the robot waits among walkers for minutes (298 s to the goal). Counting
-    # those entries, the paper's loop rule ends the episode; by default it gets through. (Seed 0
-    # and then seed 6 were this case until the tracker stopped taking static clusters for movers
-    # and stopped growing standing young tracks: their robots no longer wait there.)
-    sc = corridor_crossing(14, sensing="scan")
+    # Corridor seed 19: the robot waits among walkers for minutes (163 s to the goal). Counting
+    # those entries, the paper's loop rule ends the episode; by default it gets through. (Seeds
+    # 0, 6 and 14 were this case until the tracker stopped taking static clusters for movers,
+    # stopped growing standing young tracks and stopped tracking structure the map lacks: their
+    # robots no longer wait there.)
+    sc = corridor_crossing(19, sensing="scan")
     waited = aahp.simulate(sc, "aahp")
     counted = aahp.simulate(dataclasses.replace(sc, traffic_loops=True), "aahp")
     assert waited.outcome == "reached"

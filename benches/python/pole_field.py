@@ -4,7 +4,8 @@ An empty 8 x 16 m map, 40 unknown poles (r = 0.1 m) in its middle third, the 0.2
 10 m lidar and scan sensing, ``replan="blocked"``. A tracker that takes the robot's view of the
 static poles for moving obstacles grows their discs over the prediction and closes the gaps (the
 robot loops in front of the field). Prints outcome counts, the median of the episodes'
-``time_per_step`` and, with ``--profile``, the share of the tracker and of ``blocked()``.
+``time_per_step`` and, with ``--profile``, the time per step with the tracker and the memory
+switched off in turn.
 
 Usage::
 
@@ -47,38 +48,19 @@ def _run(args: tuple[int, str, str, str]) -> tuple[str, int, float, int]:
 
 
 def _profile(seeds: range, predict: str) -> str:
-    """Seconds of the episodes' loops spent in the tracker (``ScanTracker.observe`` between
-    decisions and ``update`` at them) and in the replanner's ``observe`` and ``blocked()``,
-    timed by wrapping the Python entry points."""
-    from aahp import replan, tracking
-
-    spent: dict[str, float] = collections.defaultdict(float)
-
-    def timed(cls: type, name: str, key: str) -> None:
-        f = getattr(cls, name)
-
-        def g(self, *a, **k):  # type: ignore[no-untyped-def]
-            t0 = time.perf_counter()
-            try:
-                return f(self, *a, **k)
-            finally:
-                spent[key] += time.perf_counter() - t0
-
-        setattr(cls, name, g)
-
-    timed(tracking.ScanTracker, "observe", "tracker")
-    timed(tracking.ScanTracker, "update", "tracker")
-    timed(replan.Replanner, "observe", "memory observe")
-    timed(replan.Replanner, "blocked", "blocked")
-    loop = 0.0
-    steps: list[float] = []
-    for s in seeds:
-        res = aahp.simulate(poles(s, predict=predict), "aahp")
-        loop += res.time_per_step * max(res.steps, 1)
-        steps.append(res.time_per_step)
-    parts = ", ".join(f"{k} {v:.2f} s ({100 * v / loop:.0f}%)" for k, v in sorted(spent.items()))
-    return (f"pole field seeds {seeds.start}-{seeds.stop - 1}, predict={predict}: loop {loop:.2f} s, "
-            f"median time_per_step {1e3 * statistics.median(steps):.1f} ms; {parts}")
+    """Where a step goes: the median ``time_per_step`` of the same episodes with the tracker
+    and the memory on (the defaults), without the memory (``replan="never"``), without the
+    tracker (``predict="none"``) and without either. Perception and memory run inside the core
+    navigator's tick, so their share is the difference (the episodes themselves differ a little
+    too: a robot that tracks nothing decides less often)."""
+    rows = []
+    for label, kw in (("defaults", {}), ("replan='never'", dict(replan="never")),
+                      ("predict='none'", dict(predict="none")),
+                      ("neither", dict(predict="none", replan="never"))):
+        kw.setdefault("predict", predict)
+        steps = [aahp.simulate(poles(s, **kw), "aahp").time_per_step for s in seeds]
+        rows.append(f"{label} {1e3 * statistics.median(steps):.2f} ms")
+    return f"pole field seeds {seeds.start}-{seeds.stop - 1}, median time_per_step: " + ", ".join(rows)
 
 
 def main() -> None:

@@ -172,8 +172,8 @@ fn a_box_the_map_does_not_know_settles_and_stops_being_tracked() {
     let truth = World::new(
         [20.0, 20.0],
         &[Obstacle::Rect {
-            min: [5.0, 9.0],
-            max: [6.0, 11.0],
+            min: [5.0, 9.6],
+            max: [5.6, 10.4],
         }],
     )
     .unwrap();
@@ -486,4 +486,42 @@ mod any_near_cases {
             prop_assert_eq!(any_near(&pts, &chords, reach), brute(&pts, &chords, reach));
         }
     }
+}
+
+/// An unmapped wall seen by a robot driving at it: the visible part grows, and with it the
+/// cluster's fitted circle slides along the wall. Once its cluster is larger than `max_radius`
+/// the wall is structure: its track is dropped and it gives no disc; with `max_radius` raised it
+/// stays a large disc "moving" along the wall (the bug this guards).
+#[test]
+fn an_unmapped_wall_is_structure_not_a_mover() {
+    let map = World::new([12.0, 8.0], &[]).unwrap();
+    let wall = Obstacle::Rect {
+        min: [5.0, 2.0],
+        max: [5.3, 6.5],
+    };
+    let truth = World::new([12.0, 8.0], &[wall]).unwrap();
+    let lidar = Lidar::spread(TAU * 359.0 / 360.0, 360, 3.5);
+    let run = |config: TrackerConfig| {
+        let mut p = Perception::new(config, lidar).unwrap();
+        let mut late = 0;
+        for k in 0..12 {
+            let pose = Pose2::new(1.5 + 0.15 * k as f64, 4.0, 0.0);
+            let d = p
+                .update(&map, pose, &scan(&truth, pose, &lidar), 0.1 * k as f64)
+                .unwrap();
+            if k >= 6 {
+                late += d.len();
+            }
+        }
+        late
+    };
+    assert_eq!(run(TrackerConfig::default()), 0);
+    let unbounded = TrackerConfig {
+        max_radius: 100.0,
+        ..TrackerConfig::default()
+    };
+    assert!(
+        run(unbounded) > 0,
+        "without the bound the wall is a moving disc"
+    );
 }

@@ -96,6 +96,17 @@ pub struct TrackerConfig {
     /// A scan hit is unexplained when it lies farther than this (m) from every mapped obstacle.
     /// Default 0.1 (the simulator derives it from the A* grid and the scan margin).
     pub tolerance: f64,
+    /// The largest radius (m) of a cluster that is tracked. Default 0.75: a walker's cluster is
+    /// 0.2-0.45 m. A larger cluster (and any track not moving within `gate` of it) is structure
+    /// the map lacks (a wall, a shelf, a parked cart): it stays in the scan the planner sees,
+    /// but is not tracked. Its circle fit slides along it as the robot comes closer and sees
+    /// more of it, which the filter read as motion: an unmapped 4.5 m wall became a 3.4 m disc
+    /// moving at 1.5 m/s in front of the robot, and AAHP ended stuck 2 m before it
+    /// (`tests/test_navigator.py`). Measured on development worlds (`docs/dynamic.md`, "Structure
+    /// the map lacks"): unknown boxes 0-59 6 -> 42 of 60 reached (1.0: 33, 0.6: 46), corridors
+    /// 5000-5099 95/4 -> 96/4 reached/collided, ROS-map walkers 0-99 79/20 -> 79/20; 0.5 loses
+    /// walkers (corridors 88/12).
+    pub max_radius: f64,
 }
 
 impl Default for TrackerConfig {
@@ -120,13 +131,14 @@ impl Default for TrackerConfig {
             min_hits: 3,
             min_points: 3,
             tolerance: 0.1,
+            max_radius: 0.75,
         }
     }
 }
 
 impl TrackerConfig {
     /// The names of the numeric parameters [`TrackerConfig::set`] knows (`growth` among them).
-    pub const NAMES: [&'static str; 19] = [
+    pub const NAMES: [&'static str; 20] = [
         "link",
         "pad",
         "growth",
@@ -146,6 +158,7 @@ impl TrackerConfig {
         "min_hits",
         "min_points",
         "tolerance",
+        "max_radius",
     ];
 
     /// Set one parameter by name (`growth` sets the constant growth; NaN: from the covariance).
@@ -196,6 +209,7 @@ impl TrackerConfig {
             "moving_chi2" => &mut self.moving_chi2,
             "min_speed" => &mut self.min_speed,
             "tolerance" => &mut self.tolerance,
+            "max_radius" => &mut self.max_radius,
             other => {
                 return Err(Error::UnknownMethod(format!(
                     "unknown tracker parameter {other:?} (known: {})",
@@ -229,6 +243,7 @@ impl TrackerConfig {
             "min_hits" => self.min_hits as f64,
             "min_points" => self.min_points as f64,
             "tolerance" => self.tolerance,
+            "max_radius" => self.max_radius,
             _ => return None,
         })
     }
@@ -432,9 +447,19 @@ impl Perception {
     pub fn observe(&mut self, map: &World, pose: Pose2, ranges: &[f64], t: f64) -> Result<()> {
         check_time(t)?;
         check_pose(pose)?;
-        let meas = self.clusters(map, pose, ranges, t)?;
+        let (meas, walls) = self.clusters(map, pose, ranges, t)?;
         let c = self.config;
         self.tracks.retain(|tr| t - tr.seen <= c.coast);
+        if !walls.is_empty() {
+            // A track that is not moving within `gate` of structure was a piece of it, seen
+            // before the rest came into view: dropped (a moving track keeps its course).
+            self.tracks.retain(|tr| {
+                tr.moving
+                    || walls
+                        .iter()
+                        .all(|w| (w[0] - tr.x.p).hypot(w[1] - tr.y.p) > c.gate)
+            });
+        }
         let q = c.accel * c.accel;
         for tr in &mut self.tracks {
             let dt = t - tr.t;
@@ -455,6 +480,8 @@ impl Perception {
         pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
         let mut used_t = vec![false; self.tracks.len()];
         let mut used_m = vec![false; meas.len()];
+        // Tracks whose cluster is now larger than `max_radius`: structure, dropped.
+        let mut structure = vec![false; self.tracks.len()];
         let inc = self.lidar.angle_increment;
         let var = |m: &Cluster| c.noise * c.noise + (m.range * inc) * (m.range * inc);
         for (d, i, j) in pairs {
@@ -474,6 +501,10 @@ impl Perception {
             used_t[i] = true;
             used_m[j] = true;
             let m = meas[j];
+            if m.radius > c.max_radius {
+                structure[i] = true;
+                continue;
+            }
             let r = var(&m);
             let (ex, ey) = (m.center[0] - tr.x.p, m.center[1] - tr.y.p);
             let chi = ex * ex / tr.x.innovation_var(r) + ey * ey / tr.y.innovation_var(r);
@@ -516,8 +547,15 @@ impl Perception {
                     || (tr.velocity_chi2() > c.moving_chi2
                         && tr.displacement_chi2() > c.moving_chi2));
         }
+        if structure.iter().any(|&s| s) {
+            let mut k = 0;
+            self.tracks.retain(|_| {
+                k += 1;
+                !structure[k - 1]
+            });
+        }
         for (j, m) in meas.iter().enumerate() {
-            if !used_m[j] {
+            if !used_m[j] && m.radius <= c.max_radius {
                 let r = var(m);
                 self.tracks.push(Track {
                     x: Axis::new(m.center[0], r, c.v0 * c.v0),
@@ -584,12 +622,24 @@ impl Perception {
         pose: Pose2,
         ranges: &[f64],
         t: f64,
-    ) -> Result<Vec<Cluster>> {
+    ) -> Result<(Vec<Cluster>, Vec<[f64; 2]>)> {
         let c = self.config;
         let (mut idx, mut pts) = unexplained_hits(map, pose, &self.lidar, ranges, c.tolerance)?;
+        let o = [pose.x, pose.y];
+        // Structure: the hits of a cluster larger than `max_radius`, found before the settled
+        // cells split it into pieces small enough to pass for walkers.
+        let mut structure = vec![false; pts.len()];
+        for g in groups(&idx, &pts, c.link, &self.lidar) {
+            let cl: Vec<[f64; 2]> = g.iter().map(|&k| pts[k]).collect();
+            if cl.len() >= c.min_points.max(1) && measure(&cl, o).radius > c.max_radius {
+                for k in g {
+                    structure[k] = true;
+                }
+            }
+        }
+        let mut keep = vec![true; pts.len()];
         if c.settle > 0.0 && !pts.is_empty() {
-            let mut keep = Vec::with_capacity(pts.len());
-            for p in &pts {
+            for (n, p) in pts.iter().enumerate() {
                 let key = (
                     (p[0] / c.cell).floor() as i64,
                     (p[1] / c.cell).floor() as i64,
@@ -599,11 +649,22 @@ impl Perception {
                     first = t; // not hit for a while: its streak starts again
                 }
                 self.cells.insert(key, (first, t));
-                keep.push(t - first < c.settle);
+                keep[n] = t - first < c.settle;
             }
             if self.cells.len() > MAX_CELLS {
                 self.cells.retain(|_, v| t - v.1 <= 1.0);
             }
+        }
+        for (k, s) in keep.iter_mut().zip(&structure) {
+            *k &= !s;
+        }
+        let walls: Vec<[f64; 2]> = pts
+            .iter()
+            .zip(&structure)
+            .filter(|(_, s)| **s)
+            .map(|(p, _)| *p)
+            .collect();
+        if keep.iter().any(|k| !k) {
             let mut k = 0;
             idx.retain(|_| {
                 k += 1;
@@ -615,32 +676,39 @@ impl Perception {
                 keep[k - 1]
             });
         }
-        let mut groups: Vec<Vec<[f64; 2]>> = Vec::new();
-        let mut start = 0;
-        for k in 1..=idx.len() {
-            if k == idx.len() || idx[k] != idx[k - 1] + 1 || dist(pts[k], pts[k - 1]) > c.link {
-                groups.push(pts[start..k].to_vec());
-                start = k;
-            }
-        }
-        if self.lidar.full_circle()
-            && groups.len() > 1
-            && idx[0] == 0
-            && idx[idx.len() - 1] == self.lidar.n_rays - 1
-            && dist(pts[0], pts[pts.len() - 1]) <= c.link
-        {
-            // A full-circle scan: the last and first clusters are one.
-            let mut last = groups.pop().unwrap_or_default();
-            last.extend_from_slice(&groups[0]);
-            groups[0] = last;
-        }
-        let o = [pose.x, pose.y];
-        Ok(groups
+        let meas = groups(&idx, &pts, c.link, &self.lidar)
             .iter()
             .filter(|g| g.len() >= c.min_points.max(1))
-            .map(|g| measure(g, o))
-            .collect())
+            .map(|g| measure(&g.iter().map(|&k| pts[k]).collect::<Vec<_>>(), o))
+            .collect();
+        Ok((meas, walls))
     }
+}
+
+/// The clusters of hits (indices into `pts`, in ray order): consecutive rays (`idx`) whose hits
+/// are at most `link` apart; on a full-circle scan the last and first clusters are one when
+/// they touch.
+fn groups(idx: &[usize], pts: &[[f64; 2]], link: f64, lidar: &Lidar) -> Vec<Vec<usize>> {
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    let mut start = 0;
+    for k in 1..=idx.len() {
+        if k == idx.len() || idx[k] != idx[k - 1] + 1 || dist(pts[k], pts[k - 1]) > link {
+            out.push((start..k).collect());
+            start = k;
+        }
+    }
+    if lidar.full_circle()
+        && out.len() > 1
+        && idx[0] == 0
+        && idx[idx.len() - 1] == lidar.n_rays - 1
+        && dist(pts[0], pts[pts.len() - 1]) <= link
+    {
+        // A full-circle scan: the last and first clusters are one.
+        let mut last = out.pop().unwrap_or_default();
+        last.extend_from_slice(&out[0]);
+        out[0] = last;
+    }
+    out
 }
 
 /// A cluster's centre and radius, seen from `o`.
