@@ -229,36 +229,23 @@ fn bench(c: &mut Criterion) {
         nav
     };
     let fresh = || fresh_with(true);
-    g.bench_function("tick_track", |b| {
-        let mut nav = fresh_with(false);
-        let mut k = 0;
-        b.iter(|| {
-            let i = k % drive.len();
-            if i == 0 {
-                nav = fresh_with(false);
-            }
-            k += 1;
-            let c = nav
-                .tick_scan(&map, 0.1 * i as f64, drive[i].0, vel, drive_scan(i), &[])
-                .expect("a command");
-            black_box(c)
-        })
-    });
-    g.bench_function("tick_full", |b| {
-        let mut nav = fresh();
-        let mut k = 0;
-        b.iter(|| {
-            let i = k % drive.len();
-            if i == 0 {
-                nav = fresh();
-            }
-            k += 1;
-            let c = nav
-                .tick_scan(&map, 0.1 * i as f64, drive[i].0, vel, drive_scan(i), &[])
-                .expect("a command");
-            black_box(c)
-        })
-    });
+    for (name, replan) in [("tick_track", false), ("tick_full", true)] {
+        g.bench_function(name, |b| {
+            let mut nav = fresh_with(replan);
+            let mut k = 0;
+            b.iter(|| {
+                let i = k % drive.len();
+                if i == 0 {
+                    nav = fresh_with(replan);
+                }
+                k += 1;
+                let c = nav
+                    .tick_scan(&map, 0.1 * i as f64, drive[i].0, vel, drive_scan(i), &[])
+                    .expect("a command");
+                black_box(c)
+            })
+        });
+    }
     g.bench_function("perceive", |b| {
         let mut nav = fresh();
         let mut k = 0;
