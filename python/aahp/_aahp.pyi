@@ -463,9 +463,19 @@ class Planner:
         chords_per_period: int | None = None,
         weights: tuple[float, float, float] | None = None,
         period: float | None = None,
+        velocity_space: bool = False,
+        path_distance: float | None = None,
+        path_alignment: float | None = None,
+        goal_distance: float | None = None,
+        obstacle: float | None = None,
+        oscillation: float | None = None,
+        forward_point: float | None = None,
+        inflation: float | None = None,
+        oscillation_time: float | None = None,
     ) -> Planner:
         """The dynamic window approach; every ``None`` takes the core's default for this sensor
-        and ``robot_speed`` (``DwaConfig::scaled``)."""
+        and ``robot_speed`` (``DwaConfig::scaled``, with the velocity-space critics of
+        ``DwaConfig::in_velocity_space`` when ``velocity_space``)."""
 
     @staticmethod
     def pure_pursuit(

@@ -429,6 +429,24 @@ class DWA(Planner):
         Chords of a simulated arc per ``v_max * period`` of its length (default 4).
     weights : tuple of 3 floats, optional
         ``(alpha, beta, gamma)``; default ``(0.8, 0.1, 0.1)``.
+    path_distance, path_alignment, goal_distance, obstacle, oscillation : float, optional
+        Weights (finite, >= 0) of the critics of Nav2's DWB, raw costs subtracted from the
+        objective: the distance (m) from each arc's end to the reference path; the same from a
+        point ``forward_point`` ahead of the end along its heading (alignment with the path); the
+        distance (m) from the end to the local goal (the look-ahead point); the obstacle cost in
+        ``[0, 1]`` along the arc (1 at the robot radius, 0 from ``inflation`` beyond it); 1 for
+        turning the other way within ``oscillation_time`` of choosing a turn direction. The arc's
+        end is the pose after the horizon, or where the free length ends. Default: under
+        ``kinematics="unicycle"`` (velocity space) the tuned defaults of the core
+        (``docs/planners.md``, "DWA in velocity space"); under ``"jump"`` all 0, so that the
+        paper-model DWA (and its golden trajectories) is unchanged.
+    forward_point : float, optional
+        Distance (m) of the path-alignment point ahead of an arc's end (default 0.325, DWB's).
+    inflation : float, optional
+        Clearance (m) beyond the robot radius where the obstacle cost starts (default 0.3).
+    oscillation_time : float, optional
+        Time (s) after choosing a turn direction during which turning the other way costs
+        (default 1).
 
     Examples
     --------
@@ -449,6 +467,14 @@ class DWA(Planner):
     w_samples: int | None = None
     chords_per_period: int | None = None
     weights: tuple[float, float, float] | None = None
+    path_distance: float | None = None
+    path_alignment: float | None = None
+    goal_distance: float | None = None
+    obstacle: float | None = None
+    oscillation: float | None = None
+    forward_point: float | None = None
+    inflation: float | None = None
+    oscillation_time: float | None = None
     name: str = "DWA"
 
     @property
@@ -486,6 +512,9 @@ class DWA(Planner):
             _opt_int(self.chords_per_period, "DWA chords_per_period"),
             None if self.weights is None else _triple(self.weights, "DWA weights"),
             period,
+            sc.kinematics == "unicycle",
+            *(_opt_float(v) for v in (self.path_distance, self.path_alignment, self.goal_distance, self.obstacle,
+                                      self.oscillation, self.forward_point, self.inflation, self.oscillation_time)),
         )
 
 

@@ -1,10 +1,11 @@
 //! Bindings of `aahp_core::planner`: the per-step decision core and the A* reference path.
 
 use aahp_core::planner::{
-    plan_reference_path, AahpConfig, AhpConfig, ApfConfig, CostConfig, DwaConfig, EpisodeConfig,
-    Feasibility, GlobalDistance, LaserScan, Method, MovingDisc, Planner, PursuitConfig,
-    ReferenceConfig, SafetyRatio, ScanMode, SensorConfig, StepStatus, Target, DEFAULT_CELL,
-    DEFAULT_LOOKAHEAD_RANGES, MAX_CANDIDATES, MAX_RAYS, MAX_STEPS, MAX_WEIGHT_VECTORS,
+    plan_reference_path, AahpConfig, AhpConfig, ApfConfig, CostConfig, DwaConfig, DwaCritics,
+    EpisodeConfig, Feasibility, GlobalDistance, LaserScan, Method, MovingDisc, Planner,
+    PursuitConfig, ReferenceConfig, SafetyRatio, ScanMode, SensorConfig, StepStatus, Target,
+    DEFAULT_CELL, DEFAULT_LOOKAHEAD_RANGES, MAX_CANDIDATES, MAX_RAYS, MAX_STEPS,
+    MAX_WEIGHT_VECTORS,
 };
 use aahp_core::world::Pose2;
 use numpy::{
@@ -141,10 +142,11 @@ impl PyPlanner {
     }
 
     /// The dynamic window approach; every `None` takes the core's default for this sensor and
-    /// `robot_speed` (`DwaConfig::scaled`); `period` (s) overrides the control period.
+    /// `robot_speed` (`DwaConfig::scaled`, with `DwaConfig::in_velocity_space`'s critics when
+    /// `velocity_space`); `period` (s) overrides the control period.
     #[staticmethod]
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (world, goal, sensor, robot_speed, use_astar, reference=None, lookahead=None, v_max=None, w_max=None, acc_v=None, acc_w=None, horizon=None, v_samples=None, w_samples=None, chords_per_period=None, weights=None, period=None))]
+    #[pyo3(signature = (world, goal, sensor, robot_speed, use_astar, reference=None, lookahead=None, v_max=None, w_max=None, acc_v=None, acc_w=None, horizon=None, v_samples=None, w_samples=None, chords_per_period=None, weights=None, period=None, velocity_space=false, path_distance=None, path_alignment=None, goal_distance=None, obstacle=None, oscillation=None, forward_point=None, inflation=None, oscillation_time=None))]
     fn dwa(
         world: &Bound<'_, PyWorld>,
         goal: (f64, f64),
@@ -163,6 +165,15 @@ impl PyPlanner {
         chords_per_period: Option<usize>,
         weights: Option<(f64, f64, f64)>,
         period: Option<f64>,
+        velocity_space: bool,
+        path_distance: Option<f64>,
+        path_alignment: Option<f64>,
+        goal_distance: Option<f64>,
+        obstacle: Option<f64>,
+        oscillation: Option<f64>,
+        forward_point: Option<f64>,
+        inflation: Option<f64>,
+        oscillation_time: Option<f64>,
     ) -> PyResult<Self> {
         let s = self::sensor(sensor.clone())?;
         s.validate().py()?;
@@ -173,6 +184,22 @@ impl PyPlanner {
         .validate()
         .py()?;
         let d = DwaConfig::scaled(&s, robot_speed);
+        let d = if velocity_space {
+            d.in_velocity_space()
+        } else {
+            d
+        };
+        let c = &d.critics;
+        let critics = DwaCritics {
+            path_distance: path_distance.unwrap_or(c.path_distance),
+            path_alignment: path_alignment.unwrap_or(c.path_alignment),
+            goal_distance: goal_distance.unwrap_or(c.goal_distance),
+            obstacle: obstacle.unwrap_or(c.obstacle),
+            oscillation: oscillation.unwrap_or(c.oscillation),
+            forward_point: forward_point.unwrap_or(c.forward_point),
+            inflation: inflation.unwrap_or(c.inflation),
+            oscillation_time: oscillation_time.unwrap_or(c.oscillation_time),
+        };
         let method = Method::Dwa(DwaConfig {
             target: target(use_astar),
             lookahead,
@@ -186,6 +213,7 @@ impl PyPlanner {
             w_samples: w_samples.unwrap_or(d.w_samples),
             chords_per_period: chords_per_period.unwrap_or(d.chords_per_period),
             weights: weights.map_or(d.weights, |w| [w.0, w.1, w.2]),
+            critics,
         });
         Self::build(world, goal, sensor, method, reference)
     }

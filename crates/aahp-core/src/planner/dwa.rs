@@ -76,6 +76,137 @@ pub struct DwaConfig {
     pub chords_per_period: usize,
     /// Weights `(alpha, beta, gamma)` of the heading, free-length and velocity terms.
     pub weights: [f64; 3],
+    /// The DWB-style critics, costs subtracted from the objective ([`Critics`]); all weights 0
+    /// in [`DwaConfig::scaled`] (the paper's objective), on in
+    /// [`DwaConfig::in_velocity_space`].
+    pub critics: Critics,
+}
+
+/// The critics of Nav2's DWB that the velocity-space DWA adds to Fox et al.'s objective. Each
+/// is a raw cost of a sample (not normalised: a cost equal on every sample changes nothing, and a
+/// small difference stays small), multiplied by its weight and subtracted from the normalised
+/// `alpha heading + beta dist + gamma velocity`. They are measured at the *end* of each arc: the
+/// pose after the horizon, or where the free length ends, whichever comes first (for `v = 0`,
+/// the robot's position with the heading turned for the horizon).
+///
+/// - **path distance** (m): from the end to the reference path (DWB's `PathDist`);
+/// - **path alignment** (m): from a point [`Critics::forward_point`] ahead of the end, along its
+///   heading, to the reference path (DWB's `PathAlign`: an arc ending on the path but across it
+///   scores worse than one ending along it);
+/// - **goal distance** (m): from the end to the local goal, the look-ahead point on the path
+///   (or the goal) that the heading term aims at (DWB's `GoalDist`, straight-line instead of
+///   along the grid);
+/// - **obstacle** (`[0, 1]`): the largest of `(r + inflation - clearance) / inflation`, clamped
+///   to `[0, 1]`, over points every `r / 2` along the arc up to its end (DWB's `BaseObstacle`
+///   on an inflated costmap: a clearance cost along the arc, where `dist` is only how far the
+///   arc goes);
+/// - **oscillation** (0 or 1): 1 for a sample turning the other way (`w` of the opposite sign,
+///   `|w| > w_max / 20`) from the turn direction chosen less than
+///   [`Critics::oscillation_time`] ago (DWB's `Oscillation`, which rejects such a flip until
+///   the robot has moved; here a penalty).
+///
+/// The reference path is the one the planner's path tracker follows (the A* path, or the
+/// re-planned one), from the robot's projection onto it; without one (`use_astar=False`) the
+/// path critics are 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Critics {
+    /// Weight of the path-distance cost (per m).
+    pub path_distance: f64,
+    /// Weight of the path-alignment cost (per m).
+    pub path_alignment: f64,
+    /// Weight of the goal-distance cost (per m).
+    pub goal_distance: f64,
+    /// Weight of the obstacle cost.
+    pub obstacle: f64,
+    /// Weight of the oscillation cost.
+    pub oscillation: f64,
+    /// Distance (m) ahead of an arc's end of the point the path-alignment cost measures.
+    pub forward_point: f64,
+    /// Clearance (m) beyond the robot radius at which the obstacle cost starts.
+    pub inflation: f64,
+    /// Time (s) after choosing a turn direction during which turning the other way costs.
+    pub oscillation_time: f64,
+}
+
+/// Samples with `|w|` at most this fraction of `w_max` go straight for the oscillation critic.
+const STRAIGHT_W: f64 = 0.05;
+/// Most points of one arc checked by the obstacle critic.
+const MAX_OBSTACLE_POINTS: usize = 64;
+
+impl Critics {
+    /// Every weight 0 (Fox et al.'s objective alone): the default of [`DwaConfig::scaled`], so
+    /// DWA under "jump" kinematics decides as it did before the critics existed.
+    pub const NONE: Critics = Critics {
+        path_distance: 0.0,
+        path_alignment: 0.0,
+        goal_distance: 0.0,
+        obstacle: 0.0,
+        oscillation: 0.0,
+        forward_point: 0.325,
+        inflation: 0.3,
+        oscillation_time: 1.0,
+    };
+
+    /// The velocity-space defaults ([`DwaConfig::in_velocity_space`]), tuned on development
+    /// worlds (`docs/planners.md`, section "DWA in velocity space").
+    pub const VELOCITY_SPACE: Critics = Critics {
+        path_distance: 1.0,
+        path_alignment: 1.0,
+        goal_distance: 1.0,
+        obstacle: 0.5,
+        oscillation: 0.5,
+        forward_point: 0.325,
+        inflation: 0.3,
+        oscillation_time: 1.0,
+    };
+
+    /// Whether any critic weighs anything.
+    pub fn any(&self) -> bool {
+        self.weights().iter().any(|w| *w > 0.0)
+    }
+
+    /// The weights in the order of [`DwaState::critics`].
+    pub fn weights(&self) -> [f64; 5] {
+        [
+            self.path_distance,
+            self.path_alignment,
+            self.goal_distance,
+            self.obstacle,
+            self.oscillation,
+        ]
+    }
+
+    fn validate(&self) -> Result<()> {
+        for (name, v) in [
+            ("path_distance", self.path_distance),
+            ("path_alignment", self.path_alignment),
+            ("goal_distance", self.goal_distance),
+            ("obstacle", self.obstacle),
+            ("oscillation", self.oscillation),
+            ("forward_point", self.forward_point),
+            ("oscillation_time", self.oscillation_time),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::InvalidValue(format!(
+                    "DWA {name} must be finite and >= 0, got {v}"
+                )));
+            }
+        }
+        if !(self.inflation.is_finite() && self.inflation > 0.0) {
+            return Err(Error::InvalidValue(format!(
+                "DWA inflation must be finite and > 0, got {}",
+                self.inflation
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl Default for Critics {
+    /// [`Critics::NONE`].
+    fn default() -> Self {
+        Self::NONE
+    }
 }
 
 impl DwaConfig {
@@ -122,6 +253,17 @@ impl DwaConfig {
             w_samples: 21,
             chords_per_period: 4,
             weights: [0.8, 0.1, 0.1],
+            critics: Critics::NONE,
+        }
+    }
+
+    /// This configuration with the velocity-space defaults of the critics
+    /// ([`Critics::VELOCITY_SPACE`]): DWA commanding a unicycle base, one window per scan
+    /// (`aahp.DWA` under `kinematics="unicycle"`).
+    pub fn in_velocity_space(self) -> Self {
+        Self {
+            critics: Critics::VELOCITY_SPACE,
+            ..self
         }
     }
 
@@ -174,10 +316,13 @@ impl DwaConfig {
             self.chords_per_period,
             MAX_DWA_CHORDS,
         )?;
+        self.critics.validate()?;
         let w = self.weights;
-        if !(w.iter().all(|x| x.is_finite() && *x >= 0.0) && w.iter().sum::<f64>() > 0.0) {
+        if !(w.iter().all(|x| x.is_finite() && *x >= 0.0)
+            && (w.iter().sum::<f64>() > 0.0 || self.critics.any()))
+        {
             return Err(Error::InvalidValue(format!(
-                "DWA weights must be finite, >= 0 and not all 0, got {w:?}"
+                "DWA weights must be finite, >= 0 and not all 0 (unless a critic weighs), got {w:?}"
             )));
         }
         Ok(())
@@ -281,6 +426,14 @@ pub struct DwaState {
     pub samples: Vec<[f64; 2]>,
     /// Objective of each sample of the last window (NaN where inadmissible).
     pub scores: Vec<f64>,
+    /// Raw critic costs `(path distance, path alignment, goal distance, obstacle, oscillation)`
+    /// of each sample of the last window ([`Critics`]; 0 where the critic's weight is 0).
+    pub critics: Vec<[f64; 5]>,
+    /// Sign of the last turn direction chosen (`-1`, `0` before any turn, `1`), for the
+    /// oscillation critic.
+    turn_sign: f64,
+    /// Time (s) since that direction was first chosen.
+    turn_age: f64,
     ws: Vec<f64>,
 }
 
@@ -289,6 +442,8 @@ impl DwaState {
     pub fn reset(&mut self) {
         self.velocity = [0.0, 0.0];
         self.last = None;
+        self.turn_sign = 0.0;
+        self.turn_age = 0.0;
     }
 
     /// The base's measured velocity at `pose` (a unicycle base driven by the window's commands:
@@ -359,11 +514,115 @@ fn free_length<N: Near>(near: &N, pose: Pose2, k: f64, r: f64, chords: usize, el
     cap
 }
 
+/// Distance from `p` to the polyline `path` (one point: to that point; none: 0).
+fn polyline_distance(p: [f64; 2], path: &[[f64; 2]]) -> f64 {
+    match path {
+        [] => 0.0,
+        [a] => (p[0] - a[0]).hypot(p[1] - a[1]),
+        _ => path
+            .windows(2)
+            .map(|ab| {
+                let (a, b) = (ab[0], ab[1]);
+                let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                let l2 = dx * dx + dy * dy;
+                let t = if l2 > 0.0 {
+                    (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+            })
+            .fold(f64::INFINITY, f64::min),
+    }
+}
+
+/// The start of `path` (from the robot's segment on) up to the first point more than `length`
+/// of path beyond its second point: the part the arcs' ends can be near.
+pub(super) fn local_path(path: &[[f64; 2]], length: f64) -> &[[f64; 2]] {
+    let mut arc = 0.0;
+    for k in 2..path.len() {
+        let (a, b) = (path[k - 1], path[k]);
+        arc += (b[0] - a[0]).hypot(b[1] - a[1]);
+        if arc > length {
+            return &path[..=k];
+        }
+    }
+    path
+}
+
+/// The raw critic costs of one sample ([`Critics`]): `end` is the arc's end, `arc` the pose,
+/// curvature and length of the arc (`None` for a turn in place).
+#[allow(clippy::too_many_arguments)]
+fn critic_costs<N: Near>(
+    near: &N,
+    cfg: &DwaConfig,
+    r: f64,
+    end: Pose2,
+    arc: Option<(Pose2, f64, f64)>,
+    w: f64,
+    turn: (f64, f64),
+    path: &[[f64; 2]],
+    goal: [f64; 2],
+) -> [f64; 5] {
+    let c = &cfg.critics;
+    let mut out = [0.0; 5];
+    let e = [end.x, end.y];
+    if c.path_distance > 0.0 {
+        out[0] = polyline_distance(e, path);
+    }
+    if c.path_alignment > 0.0 {
+        let f = [
+            end.x + c.forward_point * end.theta.cos(),
+            end.y + c.forward_point * end.theta.sin(),
+        ];
+        out[1] = polyline_distance(f, path);
+    }
+    if c.goal_distance > 0.0 {
+        out[2] = (goal[0] - e[0]).hypot(goal[1] - e[1]);
+    }
+    if c.obstacle > 0.0 {
+        let cap = r + c.inflation;
+        let cost =
+            |q: [f64; 2]| ((cap - near.clearance_upto(q, cap)) / c.inflation).clamp(0.0, 1.0);
+        out[3] = match arc {
+            None => cost(e),
+            Some((from, k, len)) => {
+                let n = ((len / (0.5 * r)).ceil() as usize).clamp(1, MAX_OBSTACLE_POINTS);
+                (1..=n)
+                    .map(|j| {
+                        let q = arc_pose(from, 1.0, k, len * j as f64 / n as f64);
+                        cost([q.x, q.y])
+                    })
+                    .fold(0.0, f64::max)
+            }
+        };
+    }
+    if c.oscillation > 0.0 {
+        let (sign, age) = turn;
+        let s = turn_sign(w, cfg.w_max);
+        if s != 0.0 && s == -sign && age < c.oscillation_time {
+            out[4] = 1.0;
+        }
+    }
+    out
+}
+
+/// The turn direction of `w` for the oscillation critic: 0 within `STRAIGHT_W w_max` of 0.
+fn turn_sign(w: f64, w_max: f64) -> f64 {
+    if w.abs() <= STRAIGHT_W * w_max {
+        0.0
+    } else {
+        w.signum()
+    }
+}
+
 /// One DWA decision from `pose` towards `target`: writes the window's samples into `cands`
 /// (`points` and `headings` = the pose after one period, `offsets` = heading change over the
 /// period, `clearance` = the free length along the arc, `feasible` = admissible, `objectives` =
-/// raw `(heading, dist, velocity)` terms) and `state` (samples, scores, the new velocity);
-/// returns the status, the next pose and the chosen sample.
+/// raw `(heading, dist, velocity)` terms) and `state` (samples, scores, critic costs, the new
+/// velocity); `path` is the reference path from the robot's segment on (empty: none), for the
+/// critics. Returns the status, the next pose and the chosen sample.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn step<S: Sensed>(
     world: &S,
     sensor: &SensorConfig,
@@ -372,6 +631,7 @@ pub(super) fn step<S: Sensed>(
     cands: &mut CandidateSet,
     pose: Pose2,
     target: [f64; 2],
+    path: &[[f64; 2]],
 ) -> (StepStatus, Pose2, Option<usize>) {
     if state.last != Some(pose) {
         state.velocity = [0.0, 0.0];
@@ -406,6 +666,11 @@ pub(super) fn step<S: Sensed>(
     cands.feasible.resize(n, false);
     cands.objectives.resize(n, [0.0; 3]);
     state.scores.resize(n, f64::NAN);
+    state.critics.clear();
+    state.critics.resize(n, [0.0; 5]);
+    let critics = cfg.critics.any();
+    let path = local_path(path, 2.0 * cfg.reach() + cfg.critics.forward_point);
+    let turn = (state.turn_sign, state.turn_age);
 
     let r = sensor.robot_radius;
     let chords = cfg.chords();
@@ -451,6 +716,16 @@ pub(super) fn step<S: Sensed>(
         let to = (aim[1] - last.y).atan2(aim[0] - last.x);
         let heading = std::f64::consts::PI - wrap_angle(to - last.theta).abs();
         cands.objectives[k] = [heading, free, v / cfg.v_max];
+        if critics {
+            // The arc's end: after the horizon, or where the free length ends.
+            let (end, arc) = if v > 0.0 {
+                let len = (v * cfg.horizon).min(free);
+                (arc_pose(pose, 1.0, w / v, len), Some((pose, w / v, len)))
+            } else {
+                (arc_pose(pose, 0.0, w, cfg.horizon), None)
+            };
+            state.critics[k] = critic_costs(&near, cfg, r, end, arc, w, turn, path, target);
+        }
     }
     // Normalise each term over the admissible samples (min-max), then score.
     let mut lo = [f64::INFINITY; 3];
@@ -474,6 +749,10 @@ pub(super) fn step<S: Sensed>(
                 s += cfg.weights[t] * (cands.objectives[k][t] - lo[t]) / span;
             }
         }
+        if critics {
+            let c = cfg.critics.weights();
+            s -= (0..5).map(|t| c[t] * state.critics[k][t]).sum::<f64>();
+        }
         state.scores[k] = s;
         if best.is_none_or(|(_, b)| s > b) {
             best = Some((k, s));
@@ -482,6 +761,13 @@ pub(super) fn step<S: Sensed>(
     match best {
         Some((k, _)) => {
             state.velocity = state.samples[k];
+            let sign = turn_sign(state.velocity[1], cfg.w_max);
+            if sign != 0.0 && sign != state.turn_sign {
+                state.turn_sign = sign;
+                state.turn_age = 0.0;
+            } else {
+                state.turn_age += cfg.period;
+            }
             let p = cands.points[k];
             let next = Pose2 {
                 x: p[0],
@@ -492,7 +778,9 @@ pub(super) fn step<S: Sensed>(
             (StepStatus::Moved, next, Some(k))
         }
         None => {
-            state.reset();
+            // At rest (the turn memory stays: the oscillation critic spans a stop).
+            state.velocity = [0.0, 0.0];
+            state.last = None;
             (StepStatus::Stuck, pose, None)
         }
     }
@@ -558,7 +846,7 @@ mod tests {
     ) -> (StepStatus, Pose2, Option<usize>, CandidateSet) {
         let sensor = SensorConfig::default();
         let mut cands = CandidateSet::default();
-        let (s, p, c) = step(world, &sensor, cfg, state, &mut cands, pose, target);
+        let (s, p, c) = step(world, &sensor, cfg, state, &mut cands, pose, target, &[]);
         (s, p, c, cands)
     }
 

@@ -24,7 +24,10 @@ pub use config::{
     AahpConfig, AhpConfig, ApfConfig, CostConfig, GlobalDistance, SafetyRatio, SensorConfig,
     Target, DEFAULT_CELL, DEFAULT_LOOKAHEAD_RANGES, MAX_CANDIDATES, MAX_RAYS, MAX_WEIGHT_VECTORS,
 };
-pub use dwa::{DwaConfig, DwaState, MAX_DWA_CHORDS, MAX_DWA_HORIZON_PERIODS, MAX_DWA_SAMPLES};
+pub use dwa::{
+    Critics as DwaCritics, DwaConfig, DwaState, MAX_DWA_CHORDS, MAX_DWA_HORIZON_PERIODS,
+    MAX_DWA_SAMPLES,
+};
 pub use env::{Inflated, Near, Seen, Sensed};
 pub use episode::{EpisodeConfig, MAX_STEPS};
 pub use predict::{moving_contact_time, standing_gap, MovingDisc, WithMovers, MAX_MOVING};
@@ -562,6 +565,10 @@ impl Planner {
             Method::Dwa(cfg) => {
                 self.scratch.distinct.clear();
                 self.scratch.global.clear();
+                let path = self
+                    .tracker
+                    .as_ref()
+                    .map_or(&[][..], |t| &t.points()[t.segment()..]);
                 dwa::step(
                     world,
                     &self.sensor,
@@ -570,6 +577,7 @@ impl Planner {
                     &mut self.cands,
                     pose,
                     target,
+                    path,
                 )
             }
             Method::PurePursuit(cfg) => {

@@ -53,6 +53,11 @@ impl PathTracker {
         &self.points
     }
 
+    /// Index of the segment the robot was last projected onto (progress along the path).
+    pub fn segment(&self) -> usize {
+        self.seg
+    }
+
     /// Restart from the beginning of the path.
     pub fn reset(&mut self) {
         self.seg = 0;
