@@ -97,7 +97,7 @@ pub struct DwaConfig {
 ///   (or the goal) that the heading term aims at (DWB's `GoalDist`, straight-line instead of
 ///   along the grid);
 /// - **obstacle** (`[0, 1]`): the largest of `(r + inflation - clearance) / inflation`, clamped
-///   to `[0, 1]`, over points every `r / 2` along the arc up to its end (DWB's `BaseObstacle`
+///   to `[0, 1]`, over points every `r` along the arc up to its end (at most 4, the end included) (DWB's `BaseObstacle`
 ///   on an inflated costmap: a clearance cost along the arc, where `dist` is only how far the
 ///   arc goes);
 /// - **oscillation** (0 or 1): 1 for a sample turning the other way (`w` of the opposite sign,
@@ -131,7 +131,7 @@ pub struct Critics {
 /// Samples with `|w|` at most this fraction of `w_max` go straight for the oscillation critic.
 const STRAIGHT_W: f64 = 0.05;
 /// Most points of one arc checked by the obstacle critic.
-const MAX_OBSTACLE_POINTS: usize = 64;
+const MAX_OBSTACLE_POINTS: usize = 4;
 
 impl Critics {
     /// Every weight 0 (Fox et al.'s objective alone): the default of [`DwaConfig::scaled`], so
@@ -153,11 +153,11 @@ impl Critics {
         path_distance: 1.0,
         path_alignment: 1.0,
         goal_distance: 1.0,
-        obstacle: 0.5,
-        oscillation: 0.5,
+        obstacle: 0.3,
+        oscillation: 2.0,
         forward_point: 0.325,
         inflation: 0.3,
-        oscillation_time: 1.0,
+        oscillation_time: 3.0,
     };
 
     /// Whether any critic weighs anything.
@@ -257,11 +257,25 @@ impl DwaConfig {
         }
     }
 
-    /// This configuration with the velocity-space defaults of the critics
-    /// ([`Critics::VELOCITY_SPACE`]): DWA commanding a unicycle base, one window per scan
-    /// (`aahp.DWA` under `kinematics="unicycle"`).
+    /// This configuration with the velocity-space defaults: the critics of
+    /// [`Critics::VELOCITY_SPACE`] and Fox et al.'s weights `(0, 0, 0.1)` (DWA commanding a
+    /// unicycle base, one window per scan: `aahp.DWA` under `kinematics="unicycle"`).
+    ///
+    /// The heading and free-length terms are off: normalised over a window that spans a few
+    /// tenths of a rad/s, the heading term holds the robot facing the target whatever the path
+    /// does (measured on pole fields 1000-1099: 0 reached with `(0.8, 0.1, 0.1)`, 86 with
+    /// `(0.1, 0, 0.1)`, 97 with `(0, 0, 0.1)`); the path critics aim instead.
+    ///
+    /// # Example
+    /// ```
+    /// use aahp_core::planner::DwaConfig;
+    /// let c = DwaConfig::default().in_velocity_space();
+    /// assert!(c.critics.any() && c.validate().is_ok());
+    /// assert!(!DwaConfig::default().critics.any());
+    /// ```
     pub fn in_velocity_space(self) -> Self {
         Self {
+            weights: [0.0, 0.0, 0.1],
             critics: Critics::VELOCITY_SPACE,
             ..self
         }
@@ -427,7 +441,8 @@ pub struct DwaState {
     /// Objective of each sample of the last window (NaN where inadmissible).
     pub scores: Vec<f64>,
     /// Raw critic costs `(path distance, path alignment, goal distance, obstacle, oscillation)`
-    /// of each sample of the last window ([`Critics`]; 0 where the critic's weight is 0).
+    /// of each sample of the last window ([`Critics`]; 0 where the critic's weight is 0 and for
+    /// inadmissible samples).
     pub critics: Vec<[f64; 5]>,
     /// Sign of the last turn direction chosen (`-1`, `0` before any turn, `1`), for the
     /// oscillation critic.
@@ -435,6 +450,8 @@ pub struct DwaState {
     /// Time (s) since that direction was first chosen.
     turn_age: f64,
     ws: Vec<f64>,
+    /// The local reference path of the last window (critics).
+    path: Vec<[f64; 2]>,
 }
 
 impl DwaState {
@@ -536,18 +553,45 @@ fn polyline_distance(p: [f64; 2], path: &[[f64; 2]]) -> f64 {
     }
 }
 
-/// The start of `path` (from the robot's segment on) up to the first point more than `length`
-/// of path beyond its second point: the part the arcs' ends can be near.
-pub(super) fn local_path(path: &[[f64; 2]], length: f64) -> &[[f64; 2]] {
-    let mut arc = 0.0;
-    for k in 2..path.len() {
-        let (a, b) = (path[k - 1], path[k]);
-        arc += (b[0] - a[0]).hypot(b[1] - a[1]);
-        if arc > length {
-            return &path[..=k];
+/// The part of `path` (from the robot's segment on) the arcs' ends can be near, into `out`: from
+/// the robot's projection onto its first two segments (the path behind the robot does not count:
+/// a robot facing back from the start of a segment would otherwise be "aligned" with it) up to
+/// the first point more than `length` of path beyond it.
+fn local_path(path: &[[f64; 2]], pos: [f64; 2], length: f64, out: &mut Vec<[f64; 2]>) {
+    out.clear();
+    if path.len() < 2 {
+        out.extend_from_slice(path);
+        return;
+    }
+    let proj = |a: [f64; 2], b: [f64; 2]| {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let l2 = dx * dx + dy * dy;
+        let t = if l2 > 0.0 {
+            (((pos[0] - a[0]) * dx + (pos[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let q = [a[0] + t * dx, a[1] + t * dy];
+        ((pos[0] - q[0]).hypot(pos[1] - q[1]), q)
+    };
+    let (mut k, (_, mut q)) = (1, proj(path[0], path[1]));
+    if path.len() > 2 {
+        let (d0, _) = proj(path[0], path[1]);
+        let (d1, q1) = proj(path[1], path[2]);
+        if d1 < d0 {
+            (k, q) = (2, q1);
         }
     }
-    path
+    out.push(q);
+    let mut arc = 0.0;
+    for &b in &path[k..] {
+        let a = *out.last().unwrap_or(&q);
+        arc += (b[0] - a[0]).hypot(b[1] - a[1]);
+        out.push(b);
+        if arc > length {
+            break;
+        }
+    }
 }
 
 /// The raw critic costs of one sample ([`Critics`]): `end` is the arc's end, `arc` the pose,
@@ -587,7 +631,7 @@ fn critic_costs<N: Near>(
         out[3] = match arc {
             None => cost(e),
             Some((from, k, len)) => {
-                let n = ((len / (0.5 * r)).ceil() as usize).clamp(1, MAX_OBSTACLE_POINTS);
+                let n = ((len / r).ceil() as usize).clamp(1, MAX_OBSTACLE_POINTS);
                 (1..=n)
                     .map(|j| {
                         let q = arc_pose(from, 1.0, k, len * j as f64 / n as f64);
@@ -669,7 +713,11 @@ pub(super) fn step<S: Sensed>(
     state.critics.clear();
     state.critics.resize(n, [0.0; 5]);
     let critics = cfg.critics.any();
-    let path = local_path(path, 2.0 * cfg.reach() + cfg.critics.forward_point);
+    let mut local = std::mem::take(&mut state.path);
+    if critics {
+        let length = 2.0 * cfg.reach() + cfg.critics.forward_point;
+        local_path(path, [pose.x, pose.y], length, &mut local);
+    }
     let turn = (state.turn_sign, state.turn_age);
 
     let r = sensor.robot_radius;
@@ -709,14 +757,18 @@ pub(super) fn step<S: Sensed>(
         // length (Fox et al.'s condition), and the period's straight chord (the move the loop
         // checks) is clear.
         let need = v * cfg.period + v * v / (2.0 * cfg.acc_v);
-        let ok = here_clear && need <= free && near.segment_clear(pos, cands.points[k], r);
+        // With the critics (velocity space), standing still is no plan: a robot at rest that
+        // chose it would choose it again at every window (a DWA local minimum).
+        let stands = critics && v == 0.0 && turn_sign(w, cfg.w_max) == 0.0;
+        let ok =
+            here_clear && !stands && need <= free && near.segment_clear(pos, cands.points[k], r);
         cands.feasible[k] = ok;
         cands.clearance[k] = free;
         let last = arc_pose(pose, v, w, cfg.horizon);
         let to = (aim[1] - last.y).atan2(aim[0] - last.x);
         let heading = std::f64::consts::PI - wrap_angle(to - last.theta).abs();
         cands.objectives[k] = [heading, free, v / cfg.v_max];
-        if critics {
+        if critics && ok {
             // The arc's end: after the horizon, or where the free length ends.
             let (end, arc) = if v > 0.0 {
                 let len = (v * cfg.horizon).min(free);
@@ -724,9 +776,10 @@ pub(super) fn step<S: Sensed>(
             } else {
                 (arc_pose(pose, 0.0, w, cfg.horizon), None)
             };
-            state.critics[k] = critic_costs(&near, cfg, r, end, arc, w, turn, path, target);
+            state.critics[k] = critic_costs(&near, cfg, r, end, arc, w, turn, &local, target);
         }
     }
+    state.path = local;
     // Normalise each term over the admissible samples (min-max), then score.
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
@@ -937,6 +990,259 @@ mod tests {
         assert_eq!(s, StepStatus::Moved);
         assert_eq!(state.samples[c.unwrap()][0], 0.0);
         assert_eq!((p.x, p.y), (pose.x, pose.y));
+    }
+
+    /// Velocity-space config with only the critic `which` (index of [`Critics::weights`]) on,
+    /// at weight 1, and no Fox terms.
+    fn only(which: usize) -> DwaConfig {
+        let mut w = [0.0; 5];
+        w[which] = 1.0;
+        let c = DwaConfig::default().in_velocity_space();
+        DwaConfig {
+            weights: [0.0; 3],
+            critics: Critics {
+                path_distance: w[0],
+                path_alignment: w[1],
+                goal_distance: w[2],
+                obstacle: w[3],
+                oscillation: w[4],
+                ..c.critics
+            },
+            ..c
+        }
+    }
+
+    /// One window from `pose` moving at `(v, w)` along `path` towards `target`.
+    fn window_along(
+        world: &World,
+        cfg: &DwaConfig,
+        state: &mut DwaState,
+        pose: Pose2,
+        vw: [f64; 2],
+        target: [f64; 2],
+        path: &[[f64; 2]],
+    ) -> (StepStatus, usize, CandidateSet) {
+        let sensor = SensorConfig::default();
+        let mut cands = CandidateSet::default();
+        state.set_measured(pose, vw[0], vw[1]);
+        let (s, _, c) = step(world, &sensor, cfg, state, &mut cands, pose, target, path);
+        (s, c.unwrap(), cands)
+    }
+
+    #[test]
+    fn path_alignment_prefers_the_arc_along_the_path() {
+        let w = open();
+        let pose = Pose2::new(5.0, 20.0, 0.0);
+        let cfg = only(1);
+        for side in [1.0, -1.0] {
+            // The path leaves the robot at 45 degrees to the left (right).
+            let path = [[5.0, 20.0], [15.0, 20.0 + side * 10.0]];
+            let mut st = DwaState::default();
+            let (s, k, cands) =
+                window_along(&w, &cfg, &mut st, pose, [1.0, 0.0], [35.0, 20.0], &path);
+            assert_eq!(s, StepStatus::Moved);
+            assert!(st.samples[k][1] * side > 0.0, "{:?}", st.samples[k]);
+            // The chosen sample has the least alignment cost of the admissible ones.
+            let least = (0..st.samples.len())
+                .filter(|&i| cands.feasible[i])
+                .map(|i| st.critics[i][1])
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(st.critics[k][1], least);
+            // The straight arc ends off the path, the chosen one nearer to it.
+            let straight = (0..st.samples.len())
+                .find(|&i| st.samples[i][1] == 0.0 && st.samples[i][0] == st.samples[k][0])
+                .unwrap();
+            assert!(st.critics[straight][1] > st.critics[k][1] + 0.1);
+        }
+    }
+
+    #[test]
+    fn path_distance_pulls_towards_a_parallel_path() {
+        let w = open();
+        let pose = Pose2::new(5.0, 20.0, 0.0);
+        for side in [1.0, -1.0] {
+            let path = [[5.0, 20.0 + side], [35.0, 20.0 + side]];
+            let mut st = DwaState::default();
+            let (_, k, _) =
+                window_along(&w, &only(0), &mut st, pose, [1.0, 0.0], [35.0, 20.0], &path);
+            assert!(st.samples[k][1] * side > 0.0, "{:?}", st.samples[k]);
+            // Without a path the critic is 0 everywhere.
+            let mut st = DwaState::default();
+            window_along(&w, &only(0), &mut st, pose, [1.0, 0.0], [35.0, 20.0], &[]);
+            assert!(st.critics.iter().all(|c| c[0] == 0.0));
+        }
+    }
+
+    #[test]
+    fn the_path_behind_the_robot_does_not_count() {
+        // Facing back along a path that starts behind: the path critics measure the path ahead
+        // of the robot's projection, so turning back costs the full distance.
+        let mut out = Vec::new();
+        local_path(&[[0.0, 0.0], [10.0, 0.0]], [5.0, 1.0], 100.0, &mut out);
+        assert_eq!(out, vec![[5.0, 0.0], [10.0, 0.0]]);
+        assert_eq!(polyline_distance([2.0, 0.0], &out), 3.0);
+        // Past a vertex, the second segment is the one the robot is on.
+        local_path(
+            &[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]],
+            [11.0, 4.0],
+            100.0,
+            &mut out,
+        );
+        assert_eq!(out, vec![[10.0, 4.0], [10.0, 10.0]]);
+        // Cut after `length` of path.
+        let long: Vec<[f64; 2]> = (0..50).map(|i| [i as f64, 0.0]).collect();
+        local_path(&long, [0.0, 0.0], 3.5, &mut out);
+        assert_eq!(out.last(), Some(&[4.0, 0.0]));
+    }
+
+    #[test]
+    fn goal_distance_prefers_the_arc_ending_nearest_the_goal() {
+        let w = open();
+        let pose = Pose2::new(5.0, 20.0, 0.0);
+        let goal = [8.0, 23.0];
+        let mut st = DwaState::default();
+        let (_, k, cands) = window_along(&w, &only(2), &mut st, pose, [1.0, 0.0], goal, &[]);
+        assert!(st.samples[k][1] > 0.0);
+        for i in (0..st.samples.len()).filter(|&i| cands.feasible[i]) {
+            assert!(st.critics[k][2] <= st.critics[i][2]);
+        }
+        // The cost is the distance from the arc's end (here after the horizon) to the goal.
+        let [v, om] = st.samples[k];
+        let end = arc_pose(pose, v, om, only(2).horizon);
+        assert!((st.critics[k][2] - (goal[0] - end.x).hypot(goal[1] - end.y)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn obstacle_cost_keeps_the_arc_away_from_a_pole_beside_it() {
+        // A pole 0.9 m left of the straight line, 2.5 m ahead: the straight arc is admissible
+        // but passes within the inflation; with the obstacle and velocity terms the robot bears
+        // away from it.
+        let w = World::new(
+            [40.0, 40.0],
+            &[Obstacle::Circle {
+                center: [7.5, 20.0 + 1.0 + 0.15],
+                radius: 0.1,
+            }],
+        )
+        .unwrap();
+        let mut cfg = only(3);
+        cfg.critics.inflation = 1.0;
+        cfg.weights = [0.0, 0.0, 0.1];
+        let pose = Pose2::new(5.0, 20.0, 0.0);
+        let mut st = DwaState::default();
+        let (_, k, cands) = window_along(&w, &cfg, &mut st, pose, [1.0, 0.0], [35.0, 20.0], &[]);
+        assert!(st.samples[k][1] < 0.0, "{:?}", st.samples[k]);
+        let straight = (0..st.samples.len())
+            .find(|&i| cands.feasible[i] && st.samples[i][1] == 0.0 && st.samples[i][0] == 1.0)
+            .unwrap();
+        assert!(st.critics[straight][3] > st.critics[k][3]);
+        assert!((0.0..=1.0).contains(&st.critics[straight][3]));
+        // In open space the cost is 0.
+        let mut st = DwaState::default();
+        window_along(&open(), &cfg, &mut st, pose, [1.0, 0.0], [35.0, 20.0], &[]);
+        assert!(st.critics.iter().all(|c| c[3] == 0.0));
+    }
+
+    #[test]
+    fn oscillation_critic_penalises_turning_back() {
+        let w = open();
+        let pose = Pose2::new(5.0, 20.0, 0.0);
+        let right = [35.0, 10.0];
+        // Goal distance alone turns right; after a left turn the oscillation critic holds it.
+        let mut with = only(2);
+        with.critics.oscillation = 10.0;
+        for (cfg, turns_right) in [(only(2), true), (with.clone(), false)] {
+            let mut st = DwaState {
+                turn_sign: 1.0,
+                turn_age: 0.0,
+                ..DwaState::default()
+            };
+            let (_, k, cands) = window_along(&w, &cfg, &mut st, pose, [1.0, 0.0], right, &[]);
+            assert_eq!(st.samples[k][1] < 0.0, turns_right, "{:?}", st.samples[k]);
+            if cfg.critics.oscillation > 0.0 {
+                for i in (0..st.samples.len()).filter(|&i| cands.feasible[i]) {
+                    let flips = st.samples[i][1] < -STRAIGHT_W * cfg.w_max;
+                    assert_eq!(st.critics[i][4], if flips { 1.0 } else { 0.0 });
+                }
+            }
+        }
+        // Once the turn is older than oscillation_time, turning back is free again.
+        let mut st = DwaState {
+            turn_sign: 1.0,
+            turn_age: with.critics.oscillation_time,
+            ..DwaState::default()
+        };
+        let (_, k, _) = window_along(&w, &with, &mut st, pose, [1.0, 0.0], right, &[]);
+        assert!(st.samples[k][1] < 0.0);
+        assert!(st.critics.iter().all(|c| c[4] == 0.0));
+        // The chosen right turn becomes the remembered direction.
+        assert_eq!((st.turn_sign, st.turn_age), (-1.0, 0.0));
+    }
+
+    #[test]
+    fn with_critics_standing_still_is_no_plan() {
+        let w = open();
+        let pose = Pose2::new(5.0, 20.0, 0.0);
+        let cfg = DwaConfig::default().in_velocity_space();
+        let mut st = DwaState::default();
+        let (_, k, cands) = window_along(&w, &cfg, &mut st, pose, [0.0, 0.0], [35.0, 20.0], &[]);
+        for i in 0..st.samples.len() {
+            if st.samples[i] == [0.0, 0.0] {
+                assert!(!cands.feasible[i]);
+            }
+        }
+        assert!(st.samples[k][0] > 0.0);
+        // Fox et al.'s objective alone keeps it (a robot at rest may stay).
+        let mut st = DwaState::default();
+        let (_, _, cands) = window_along(
+            &w,
+            &DwaConfig::default(),
+            &mut st,
+            pose,
+            [0.0, 0.0],
+            [35.0, 20.0],
+            &[],
+        );
+        let i = (0..st.samples.len())
+            .find(|&i| st.samples[i] == [0.0, 0.0])
+            .unwrap();
+        assert!(cands.feasible[i]);
+    }
+
+    #[test]
+    fn bad_critic_parameters_are_rejected() {
+        let c = DwaConfig::default().in_velocity_space();
+        let with = |f: &dyn Fn(&mut Critics)| {
+            let mut d = c.clone();
+            f(&mut d.critics);
+            d.validate()
+        };
+        for bad in [
+            with(&|k| k.path_distance = f64::NAN),
+            with(&|k| k.path_alignment = -1.0),
+            with(&|k| k.goal_distance = f64::INFINITY),
+            with(&|k| k.obstacle = -0.1),
+            with(&|k| k.oscillation = f64::NAN),
+            with(&|k| k.forward_point = -0.5),
+            with(&|k| k.inflation = 0.0),
+            with(&|k| k.oscillation_time = f64::NEG_INFINITY),
+        ] {
+            match bad {
+                Err(Error::InvalidValue(m)) => assert!(m.starts_with("DWA "), "{m}"),
+                other => panic!("{other:?}"),
+            }
+        }
+        // Fox et al.'s terms may all be 0 when a critic weighs; not with every critic 0 too.
+        let no_fox = DwaConfig {
+            weights: [0.0; 3],
+            ..c.clone()
+        };
+        assert!(no_fox.validate().is_ok());
+        let nothing = DwaConfig {
+            critics: Critics::NONE,
+            ..no_fox
+        };
+        assert!(matches!(nothing.validate(), Err(Error::InvalidValue(_))));
     }
 
     #[test]
