@@ -31,9 +31,9 @@ def paper_unicycle() -> aahp.Scenario:
 
 # Pure pursuit has no obstacle handling of its own: under unicycle kinematics the collision guard
 # stops it at the box's corner, which its look-ahead chord cuts (it ends at the time limit).
-# DWA, in velocity space under unicycle kinematics, stalls at that corner too (Fox et al.'s
-# objective turns it in place there: see docs/planners.md); on the paper's map it gets through.
-@pytest.mark.parametrize("planner, world", [("aahp", box_world), ("dwa", paper_unicycle), ("aahp", paper_unicycle)])
+# DWA in velocity space (the DWB-style critics: docs/planners.md) gets round it.
+@pytest.mark.parametrize("planner, world", [("aahp", box_world), ("dwa", box_world), ("dwa", paper_unicycle),
+                                            ("aahp", paper_unicycle)])
 def test_commands_stay_within_the_limits_and_the_poses_follow_them(planner: str, world) -> None:
     sc = world()
     res = aahp.simulate(sc, planner)
