@@ -10,7 +10,7 @@ percentile of ticks with a scan and between scans.
 
 Usage::
 
-    python benches/python/navigator_tick.py [--worlds 5] [--ticks 400]
+    python benches/python/navigator_tick.py [--worlds 5] [--ticks 400] [--planner aahp|dwa|...]
 """
 
 from __future__ import annotations
@@ -32,8 +32,8 @@ sys.path.insert(0, str(Path(__file__).parent))
 from pole_field import poles  # noqa: E402
 
 
-def run(sc: aahp.Scenario, ticks: int) -> tuple[list[float], list[float]]:
-    nav = aahp.Navigator(sc, "aahp")
+def run(sc: aahp.Scenario, ticks: int, planner: str = "aahp") -> tuple[list[float], list[float]]:
+    nav = aahp.Navigator(sc, planner)
     scene = aahp.sim._scene(sc)
     sensor = scene if scene is not None else sc.world
     fov, n = sc.lidar
@@ -60,6 +60,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--worlds", type=int, default=5)
     ap.add_argument("--ticks", type=int, default=400)
+    ap.add_argument("--planner", default="aahp")
     args = ap.parse_args()
     lidar = {"lidar_fov": 1.5 * math.pi, "lidar_rays": 270, "kinematics": "unicycle"}
     cases = {
@@ -73,7 +74,7 @@ def main() -> None:
     for name, scs in cases.items():
         a, b = [], []
         for sc in scs:
-            x, y = run(sc, args.ticks)
+            x, y = run(sc, args.ticks, args.planner)
             a += x
             b += y
         q = lambda v: (1e6 * statistics.median(v), 1e6 * float(np.quantile(v, 0.9)))  # noqa: E731
