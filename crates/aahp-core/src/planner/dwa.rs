@@ -23,7 +23,9 @@
 //!    `heading = pi - |angle from the heading to the target|` at the end of the arc held for
 //!    the horizon, `dist` the free length, `velocity = v / v_max`. Each term is normalised over
 //!    the admissible samples to `[0, 1]` (min-max; a term equal on all of them adds nothing), as
-//!    the paper normalises its terms.
+//!    the paper normalises its terms. In velocity space ([`DwaConfig::in_velocity_space`]) the
+//!    DWB-style [`Critics`] (path distance and alignment, goal distance, obstacle cost,
+//!    oscillation) are subtracted as raw costs; their weights are 0 in [`DwaConfig::scaled`].
 //! 6. **Move.** The best `(v, w)` becomes the new velocity state; the proposed pose is the end of
 //!    its arc after one period. No admissible arc: the robot stops (the step is `Stuck`).
 //!
