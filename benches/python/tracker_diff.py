@@ -23,6 +23,7 @@ import argparse
 import collections
 import json
 import math
+import re
 import sys
 from dataclasses import dataclass, field
 from typing import Any
@@ -249,15 +250,23 @@ def _nearest(discs: np.ndarray, c: Any) -> tuple[int, float]:
     return i, float(d[i])
 
 
+SUMMARY: collections.Counter[str] = collections.Counter()
+
+
 def report(kind: str, seed: int, r: Any, host: _Host, last: int) -> None:
     print(f"== {kind} {seed}: {r.outcome} ({r.reason})")
     if r.outcome != "collision":
         return
-    x, y = r.xs[-1], r.ys[-1]
-    # The walker hit: the nearest mover to the robot's last pose at the end.
-    tend = r.times[-1] if hasattr(r, "times") and len(r.times) else host.log[-1]["t"]
-    dists = [math.dist(m.center_at(tend), (x, y)) - m.bounding_radius for m in host.movers]
-    hit = int(np.argmin(dists)) if dists else -1
+    x, y = (float(v) for v in r.path[-1])
+    tend = float(r.times[-1])
+    named = re.search(r"walker (\d+)", r.reason)
+    if named:
+        hit = int(named.group(1))
+    else:  # the nearest mover to the robot at the end
+        dists = [math.dist(m.center_at(tend), (x, y)) - m.bounding_radius for m in host.movers]
+        hit = int(np.argmin(dists)) if dists else -1
+    if hit < 0:
+        return
     print(f"   hit mover {hit} at t={tend:.2f}, robot at ({x:.2f}, {y:.2f})")
     for e in host.log[-last:]:
         c0, c1, rad = e["truth"][hit]
@@ -272,6 +281,9 @@ def report(kind: str, seed: int, r: Any, host: _Host, last: int) -> None:
         i, dd = _nearest(tr, c0)
         if i >= 0:
             flag = "M" if tr[i, 8] else ("S" if tr[i, 9] else "U")
+            if dd > 0.5:
+                flag = "-"
+            SUMMARY[flag] += 1
             line += f" | track {flag} err {dd:4.2f} v({tr[i, 2]:5.2f},{tr[i, 3]:5.2f}) chi {tr[i, 6]:.1f}/{tr[i, 7]:.1f}"
         print(line)
 
@@ -303,6 +315,8 @@ def main() -> None:
     for kind, c in counts.items():
         n = sum(c.values())
         print(f"{kind} [{a.tracker if a.mode == 'swap' else 'core'} {params}] reached {c['reached']}/{n}, collided {len(coll[kind])}: {dict(sorted(c.items()))}; collisions {coll[kind]}")
+    if a.mode == "diff":
+        print("the hit walker's nearest core track over the last decisions before each collision:", dict(SUMMARY))
     sys.stdout.flush()
 
 

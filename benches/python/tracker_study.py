@@ -2,7 +2,8 @@
 
 Runs ``aahp.simulate(sc, "aahp")`` (scan sensing, the defaults) on ROS-map walkers
 (``rosmap_walkers``), corridors (``corridor_crossing``) and issue 16's pole fields, optionally
-with tracker parameters changed by name (``ScanTracker(**params)``, e.g. ``'{"noise": 0.03}'``),
+with tracker parameters changed by name (``aahp.Navigator(..., tracker=params)``, e.g.
+``'{"noise": 0.03}'``),
 and prints reached / collided counts per world.
 
 Usage::
@@ -20,7 +21,7 @@ import sys
 from pathlib import Path
 
 import aahp
-import aahp.navigator as nav_module
+import aahp.sim as sim_module
 from aahp.dynamic_worlds import corridor_crossing, rosmap_walkers
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -31,7 +32,8 @@ WORLDS = {"rosmap": rosmap_walkers, "corridor": corridor_crossing, "poles": pole
 
 def _init(params: dict) -> None:
     if params:
-        nav_module.ScanTracker = functools.partial(nav_module.ScanTracker, **params)  # type: ignore[misc]
+        # simulate builds its navigator through aahp.sim's name for the class.
+        sim_module.Navigator = functools.partial(sim_module.Navigator, tracker=params)  # type: ignore[misc]
 
 
 def _run(job: tuple[str, int]) -> tuple[str, str, bool]:

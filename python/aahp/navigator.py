@@ -175,6 +175,11 @@ class Navigator:
         A global plan to follow instead of the planner's own A* path on the scenario's map (for
         example Nav2's ``/plan``), for the planners that follow a reference path (AAHP, the A*
         baselines); ignored by the others. :meth:`follow` replaces it later.
+    tracker : dict, optional
+        Parameters of the scan tracker by name over the scenario's (``ScanTracker.defaults()``
+        lists them: ``noise``, ``moving_chi2``, ``min_hits``, ...), for tuning it on a robot or in
+        a study. An unknown name raises :class:`aahp.UnknownMethodError`, a bad value
+        :class:`aahp.InvalidValueError`.
 
     Notes
     -----
@@ -182,7 +187,8 @@ class Navigator:
     robot); :func:`aahp.simulate` with ``sensing="world"`` gives it the exact world instead.
     """
 
-    def __init__(self, scenario: Scenario, planner: str | Planner = "aahp", path: Any = None) -> None:
+    def __init__(self, scenario: Scenario, planner: str | Planner = "aahp", path: Any = None,
+                 tracker: dict[str, float] | None = None) -> None:
         if not isinstance(scenario, Scenario):
             raise _aahp.ScenarioError(f"scenario: expected an aahp.Scenario, got {type(scenario).__name__}")
         sc = scenario
@@ -219,7 +225,7 @@ class Navigator:
         self.horizon = self.step_time + sc.dwell
         self._reference = self.reference
         if isinstance(self._core, _aahp.Navigator):
-            self._core.set_senses(*_senses(sc, self.reference is not None, self.horizon))
+            self._core.set_senses(*_senses(sc, self.reference is not None, self.horizon, tracker))
 
     @property
     def replans(self) -> int:
@@ -388,16 +394,21 @@ REPLAN_INTERVAL = 3
 REPLAN_MEMORY = 30.0
 
 
-def _senses(sc: Scenario, follows: bool, horizon: float) -> tuple[Any, ...]:
+def _senses(sc: Scenario, follows: bool, horizon: float, params: dict[str, float] | None = None) -> tuple[Any, ...]:
     """The arguments of the core navigator's ``set_senses`` for ``sc``: the tracker with
     ``predict`` "auto" or "linear" (wall images with "auto", over ``horizon``), the memory and
     re-plan with ``replan="blocked"`` for a planner that follows a reference path. The same
-    parameters as :class:`aahp.tracking.ScanTracker` and :class:`aahp.replan.Replanner`."""
+    parameters as :class:`aahp.tracking.ScanTracker` and :class:`aahp.replan.Replanner`;
+    ``params`` overrides the tracker's by name."""
     fov, rays = float(sc.lidar[0]), int(sc.lidar[1])
     tracker = None
     if sc.predict in ("auto", "linear"):
         g = sc.track_growth
         tracker = {"tolerance": scan_tolerance(sc), "growth": math.nan if g is None else float(g)}
+        for k, v in (params or {}).items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise _aahp.InvalidValueError(f"tracker parameter {k!r}: expected a number, got {v!r}")
+            tracker[str(k)] = float(v)
     images = float(horizon) if sc.predict == "auto" else None
     replan = grid = None
     if sc.replan == "blocked" and follows:

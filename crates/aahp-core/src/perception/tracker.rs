@@ -320,6 +320,14 @@ impl Track {
         self.moving
     }
 
+    /// Whether the track's velocity is estimated below `min_speed`: it has been matched at least
+    /// twice since it started (or restarted), so its velocity comes from a difference of
+    /// positions. A track seen once stands by its prior, not by an estimate: it may be a walker
+    /// seen for the first time (the first scan of an episode, a walker coming round a corner).
+    pub fn estimated_standing(&self, config: &TrackerConfig) -> bool {
+        self.hits >= 2 && self.x.v.hypot(self.y.v) < config.min_speed
+    }
+
     /// Whether the track is static: not moving, and seen in enough scans since it started (or
     /// re-learnt its velocity) to tell ([`TrackerConfig::min_hits`]). A track neither moving
     /// nor static is still unknown, and is a moving disc (it may be a walker just seen).
@@ -550,10 +558,7 @@ impl Perception {
                 center: tr.position(),
                 velocity: tr.velocity(),
                 radius: tr.radius + c.pad,
-                growth: if tr.is_moving() || {
-                    let v = tr.velocity();
-                    v[0].hypot(v[1]) >= c.min_speed
-                } {
+                growth: if tr.is_moving() || !tr.estimated_standing(c) {
                     c.growth
                         .unwrap_or_else(|| (c.growth_sigma * tr.sigma_v()).min(c.max_growth))
                 } else {
