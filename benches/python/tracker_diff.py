@@ -200,11 +200,12 @@ class _Host(sim_module._Host):
     others: dict[str, Any]
     log: list[dict[str, Any]]
 
-    def setup(self, which: str, params: dict[str, float]) -> None:
+    def setup(self, which: str, params: dict[str, float], diff: bool) -> None:
+        self.diff = diff
         sc = self.sc
         old = OldTracker(sc, growth=0.4 if sc.track_growth is None else float(sc.track_growth))
         core = ScanTracker(sc, growth=sc.track_growth, **params)
-        self.trackers = {"old": old, "core": core}
+        self.trackers = {"old": old, "core": core} if which == "old" or self.diff else {"core": core}
         self.which = which
         self.log = []
 
@@ -225,19 +226,20 @@ class _Host(sim_module._Host):
         self.movers_at(t)
         ranges = self.lidar(pose)
         raw = {k: tr.update(pose, ranges, self.fov, t) for k, tr in self.trackers.items()}
-        core_tracks = self.trackers["core"].tracks()
-        truth = [(m.center_at(t), m.center_at(t + 0.1), m.bounding_radius) for m in self.movers]
-        self.log.append({"t": t, "pose": pose, "raw": raw, "tracks": core_tracks, "truth": truth})
+        if self.diff:
+            core_tracks = self.trackers["core"].tracks()
+            truth = [(m.center_at(t), m.center_at(t + 0.1), m.bounding_radius) for m in self.movers]
+            self.log.append({"t": t, "pose": pose, "raw": raw, "tracks": core_tracks, "truth": truth})
         discs = nav.imaged(raw[self.which])
         return nav._tick(t, pose, vel, ranges=ranges, angle_min=-0.5 * self.fov, angle_increment=self.inc,
                          range_max=sc.sensor_range, movers=discs)
 
 
-def run(kind: str, seed: int, which: str, params: dict[str, float]) -> tuple[Any, _Host]:
+def run(kind: str, seed: int, which: str, params: dict[str, float], diff: bool) -> tuple[Any, _Host]:
     sc = WORLDS[kind](seed)
     nav = sim_module.Navigator(sc, sim_module._resolve("aahp"))
     host = _Host(sc, nav, False)
-    host.setup(which, params)
+    host.setup(which, params, diff)
     limit = sc.step_limit
     return host.run(limit, 0.0), host
 
@@ -306,7 +308,7 @@ def main() -> None:
     coll: dict[str, list[int]] = collections.defaultdict(list)
     for kind, seed in jobs:
         which = a.tracker if a.mode == "swap" else "core"
-        r, host = run(kind, seed, which, params)
+        r, host = run(kind, seed, which, params, a.mode == "diff")
         counts[kind][r.outcome] += 1
         if r.collisions:
             coll[kind].append(seed)

@@ -108,6 +108,36 @@ fn a_walker_crossing_at_1_m_s_is_moving() {
     assert!(t <= 0.5, "moving after {t} s");
 }
 
+/// `rosmap_walkers(84)`'s collision in miniature: a walker at 0.3 m/s, about the filter's
+/// steady-state velocity deviation (0.23 m/s), 2-3 m from a robot that stands, scanned at 10 Hz
+/// by a 3.5 m, 360-ray lidar. Its velocity is never significant against its covariance; it has
+/// gone somewhere (displacement chi-square far above 9.21), so it is moving, and a disc. The port
+/// made it static: no disc, and the robot drove into it.
+#[test]
+fn a_slow_walker_that_has_gone_somewhere_is_moving() {
+    let map = World::new([8.0, 8.0], &[]).unwrap();
+    let lidar = Lidar::spread(TAU, 360, 3.5);
+    let mut p = Perception::new(TrackerConfig::default(), lidar).unwrap();
+    let pose = Pose2::new(4.0, 2.0, FRAC_PI_2);
+    for k in 0..40 {
+        let t = 0.1 * k as f64;
+        let truth = World::new([8.0, 8.0], &[circle(3.0 + 0.3 * t, 4.5, 0.25)]).unwrap();
+        let discs = p
+            .update(&map, pose, &scan(&truth, pose, &lidar), t)
+            .unwrap();
+        if t >= 2.0 {
+            let tr = &p.tracks()[0];
+            assert_eq!(p.tracks().len(), 1, "{:?}", p.tracks());
+            assert!(
+                tr.is_moving(),
+                "t = {t:.1}: the walker is not moving: {tr:?}"
+            );
+            assert_eq!(discs.len(), 1);
+            assert!((discs[0].velocity[0] - 0.3).abs() < 0.15, "{:?}", discs[0]);
+        }
+    }
+}
+
 /// A disc's growth is `growth_sigma` velocity deviations: large when the walker has just been
 /// seen, smaller once its velocity is known; a constant when one is set.
 #[test]
@@ -130,8 +160,7 @@ fn growth_follows_the_covariance() {
                     .iter()
                     .find(|t| !t.is_static(p.config()))
                     .unwrap();
-                let v = tr.velocity();
-                let grows = tr.is_moving() || v[0].hypot(v[1]) >= p.config().min_speed;
+                let grows = tr.is_moving() || !tr.estimated_standing(p.config());
                 growth.push((d.growth, if grows { tr.sigma_v() } else { f64::NAN }));
             }
         }

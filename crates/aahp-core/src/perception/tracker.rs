@@ -80,8 +80,19 @@ pub struct TrackerConfig {
     /// over its face as the robot moves, and a few scans of that look like a velocity; but a
     /// static pole goes nowhere.
     pub moving_chi2: f64,
+    /// A track whose displacement since it started is beyond this chi-square quantile (2 dof,
+    /// [`Track::displacement_chi2`]) is moving (at `min_speed` at least) even when its velocity
+    /// is not significant against its covariance. Default 9.21 (the 99% quantile). The filter's
+    /// steady-state velocity deviation is about 0.23 m/s (`accel` 0.5, 10 Hz scans), so a walker
+    /// slower than about 0.33 m/s, or one re-learning its velocity after turning round at a
+    /// wall, never passes the velocity test, though it has gone metres (displacement chi-square
+    /// in the hundreds): it was static, no disc, and walked into the robot (`rosmap_walkers`;
+    /// `docs/dynamic.md`, "Static or moving"). A static pole's centre stays within a ray gap.
+    pub moved_chi2: f64,
     /// The smallest speed (m/s) of a moving track. Default 0.2. Once moving, a track stays moving
-    /// while its speed is at least this (no flicker at the threshold).
+    /// while its speed is at least this (no flicker at the threshold), through a manoeuvre too (a
+    /// walker turning round is still a walker; the port's tracker cleared the flag there and the
+    /// re-learnt velocity, not yet significant, made the walker static).
     pub min_speed: f64,
     /// Scans a track must have been matched in (since it started, or last re-learnt its
     /// velocity) before it is classified. Default 3 (0.2 s at 10 Hz): a filter two scans old has
@@ -116,6 +127,7 @@ impl Default for TrackerConfig {
             settle: 1.0,
             cell: 0.1,
             moving_chi2: 2.0,
+            moved_chi2: 9.21,
             min_speed: 0.2,
             min_hits: 3,
             min_points: 3,
@@ -126,7 +138,7 @@ impl Default for TrackerConfig {
 
 impl TrackerConfig {
     /// The names of the numeric parameters [`TrackerConfig::set`] knows (`growth` among them).
-    pub const NAMES: [&'static str; 19] = [
+    pub const NAMES: [&'static str; 20] = [
         "link",
         "pad",
         "growth",
@@ -142,6 +154,7 @@ impl TrackerConfig {
         "settle",
         "cell",
         "moving_chi2",
+        "moved_chi2",
         "min_speed",
         "min_hits",
         "min_points",
@@ -194,6 +207,7 @@ impl TrackerConfig {
             "settle" => &mut self.settle,
             "cell" => &mut self.cell,
             "moving_chi2" => &mut self.moving_chi2,
+            "moved_chi2" => &mut self.moved_chi2,
             "min_speed" => &mut self.min_speed,
             "tolerance" => &mut self.tolerance,
             other => {
@@ -225,6 +239,7 @@ impl TrackerConfig {
             "settle" => self.settle,
             "cell" => self.cell,
             "moving_chi2" => self.moving_chi2,
+            "moved_chi2" => self.moved_chi2,
             "min_speed" => self.min_speed,
             "min_hits" => self.min_hits as f64,
             "min_points" => self.min_points as f64,
@@ -519,10 +534,11 @@ impl Perception {
             tr.hits += 1;
             let speed = tr.x.v.hypot(tr.y.v);
             tr.moving = speed >= c.min_speed
-                && tr.hits >= c.min_hits
                 && (tr.moving
-                    || (tr.velocity_chi2() > c.moving_chi2
-                        && tr.displacement_chi2() > c.moving_chi2));
+                    || (tr.hits >= c.min_hits
+                        && tr.displacement_chi2() > c.moving_chi2
+                        && (tr.velocity_chi2() > c.moving_chi2
+                            || tr.displacement_chi2() > c.moved_chi2)));
         }
         for (j, m) in meas.iter().enumerate() {
             if !used_m[j] {
