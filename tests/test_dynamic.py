@@ -279,18 +279,18 @@ def test_rosmap_walkers_look_as_documented() -> None:
 
 
 def test_aahp_with_scan_sensing_gets_through_walkers_on_the_ros_maps() -> None:
-    # Seeds 0-19 (development seeds of docs/dynamic.md "Walkers on the ROS maps"): 13 reach the
-    # goal, 6 collide (5 in the 5 m TurtleBot3 sandbox, 1 in the warehouse), 1 hits the step
-    # limit. With the Python tracker it was 15 / 3 and every building-map episode reached: the
-    # tracker's port to the core (issues 15, 16) made the walkers worse, a regression measured
-    # in docs/dynamic.md ("Static or moving") and left open. This pins the measured behaviour so
-    # that it cannot get worse unseen. None may end stuck beside a wall it does not touch (the
-    # scan margin gives way to the robot's own clearance).
+    # Seeds 0-19 (development seeds of docs/dynamic.md "Walkers on the ROS maps"): 14 reach the
+    # goal, 5 collide, 1 hits the step limit. With the Python tracker it was 15 / 3; the port of
+    # the tracker to the core (issues 15, 16) made it 13 / 6: walkers seen once were "standing"
+    # (no growth), and slow walkers or walkers re-learning their velocity after a turn were
+    # static (no disc). Fixed in the core (docs/dynamic.md, "Static or moving"); this pins the
+    # measured counts. None may end stuck beside a wall it does not touch (the scan margin gives
+    # way to the robot's own clearance).
     worlds = [rosmap_walkers(s) for s in range(20)]
     res = [aahp.simulate(sc, "aahp") for sc in worlds]
     outcomes = [r.outcome for r in res]
-    assert outcomes.count("reached") >= 13, outcomes
-    assert sum(r.collisions > 0 for r in res) <= 6
+    assert outcomes.count("reached") >= 14, outcomes
+    assert sum(r.collisions > 0 for r in res) <= 5
     assert sum(r.outcome != "reached" for sc, r in zip(worlds, res) if not sc.description.startswith("tb3_sandbox")) <= 1
     assert not any(r.outcome == "stuck" and "no feasible candidate" in r.reason for r in res)
 

@@ -156,11 +156,12 @@ def test_bad_track_growth_is_a_scenario_error(bad) -> None:
 
 
 def test_dodging_walkers_in_view_is_waiting_not_a_loop() -> None:
-    # Corridor seed 14: the robot waits among walkers for minutes (298 s to the goal). Counting
-    # those entries, the paper's loop rule ends the episode; by default it gets through. (Seed 0
-    # and then seed 6 were this case until the tracker stopped taking static clusters for movers
-    # and stopped growing standing young tracks: their robots no longer wait there.)
-    sc = corridor_crossing(14, sensing="scan")
+    # Corridor seed 17: the robot waits among walkers for minutes (325 s to the goal). Counting
+    # those entries, the paper's loop rule ends the episode; by default it gets through. (Seeds
+    # 0, 6 and 14 were this case until the tracker's classification changed: static clusters
+    # not movers, standing young tracks not growing, slow walkers that have gone somewhere
+    # moving: their robots no longer wait there.)
+    sc = corridor_crossing(17, sensing="scan")
     waited = aahp.simulate(sc, "aahp")
     counted = aahp.simulate(dataclasses.replace(sc, traffic_loops=True), "aahp")
     assert waited.outcome == "reached"
