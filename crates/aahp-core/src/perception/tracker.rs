@@ -80,8 +80,19 @@ pub struct TrackerConfig {
     /// over its face as the robot moves, and a few scans of that look like a velocity; but a
     /// static pole goes nowhere.
     pub moving_chi2: f64,
+    /// A track whose displacement since it started is beyond this chi-square quantile (2 dof,
+    /// [`Track::displacement_chi2`]) is moving (at `min_speed` at least) even when its velocity
+    /// is not significant against its covariance. Default 9.21 (the 99% quantile). The filter's
+    /// steady-state velocity deviation is about 0.23 m/s (`accel` 0.5, 10 Hz scans), so a walker
+    /// slower than about 0.33 m/s, or one re-learning its velocity after turning round at a
+    /// wall, never passes the velocity test, though it has gone metres (displacement chi-square
+    /// in the hundreds): it was static, no disc, and walked into the robot (`rosmap_walkers`;
+    /// `docs/dynamic.md`, "Static or moving"). A static pole's centre stays within a ray gap.
+    pub moved_chi2: f64,
     /// The smallest speed (m/s) of a moving track. Default 0.2. Once moving, a track stays moving
-    /// while its speed is at least this (no flicker at the threshold).
+    /// while its speed is at least this (no flicker at the threshold), through a manoeuvre too (a
+    /// walker turning round is still a walker; the port's tracker cleared the flag there and the
+    /// re-learnt velocity, not yet significant, made the walker static).
     pub min_speed: f64,
     /// Scans a track must have been matched in (since it started, or last re-learnt its
     /// velocity) before it is classified. Default 3 (0.2 s at 10 Hz): a filter two scans old has
@@ -127,6 +138,7 @@ impl Default for TrackerConfig {
             settle: 1.0,
             cell: 0.1,
             moving_chi2: 2.0,
+            moved_chi2: 9.21,
             min_speed: 0.2,
             min_hits: 3,
             min_points: 3,
@@ -138,7 +150,7 @@ impl Default for TrackerConfig {
 
 impl TrackerConfig {
     /// The names of the numeric parameters [`TrackerConfig::set`] knows (`growth` among them).
-    pub const NAMES: [&'static str; 20] = [
+    pub const NAMES: [&'static str; 21] = [
         "link",
         "pad",
         "growth",
@@ -154,6 +166,7 @@ impl TrackerConfig {
         "settle",
         "cell",
         "moving_chi2",
+        "moved_chi2",
         "min_speed",
         "min_hits",
         "min_points",
@@ -207,6 +220,7 @@ impl TrackerConfig {
             "settle" => &mut self.settle,
             "cell" => &mut self.cell,
             "moving_chi2" => &mut self.moving_chi2,
+            "moved_chi2" => &mut self.moved_chi2,
             "min_speed" => &mut self.min_speed,
             "tolerance" => &mut self.tolerance,
             "max_radius" => &mut self.max_radius,
@@ -239,6 +253,7 @@ impl TrackerConfig {
             "settle" => self.settle,
             "cell" => self.cell,
             "moving_chi2" => self.moving_chi2,
+            "moved_chi2" => self.moved_chi2,
             "min_speed" => self.min_speed,
             "min_hits" => self.min_hits as f64,
             "min_points" => self.min_points as f64,
@@ -333,6 +348,14 @@ impl Track {
     /// Whether the track is classified as moving ([`TrackerConfig::moving_chi2`]).
     pub fn is_moving(&self) -> bool {
         self.moving
+    }
+
+    /// Whether the track's velocity is estimated below `min_speed`: it has been matched at least
+    /// twice since it started (or restarted), so its velocity comes from a difference of
+    /// positions. A track seen once stands by its prior, not by an estimate: it may be a walker
+    /// seen for the first time (the first scan of an episode, a walker coming round a corner).
+    pub fn estimated_standing(&self, config: &TrackerConfig) -> bool {
+        self.hits >= 2 && self.x.v.hypot(self.y.v) < config.min_speed
     }
 
     /// Whether the track is static: not moving, and seen in enough scans since it started (or
@@ -542,10 +565,11 @@ impl Perception {
             tr.hits += 1;
             let speed = tr.x.v.hypot(tr.y.v);
             tr.moving = speed >= c.min_speed
-                && tr.hits >= c.min_hits
                 && (tr.moving
-                    || (tr.velocity_chi2() > c.moving_chi2
-                        && tr.displacement_chi2() > c.moving_chi2));
+                    || (tr.hits >= c.min_hits
+                        && tr.displacement_chi2() > c.moving_chi2
+                        && (tr.velocity_chi2() > c.moving_chi2
+                            || tr.displacement_chi2() > c.moved_chi2)));
         }
         if structure.iter().any(|&s| s) {
             let mut k = 0;
@@ -588,10 +612,7 @@ impl Perception {
                 center: tr.position(),
                 velocity: tr.velocity(),
                 radius: tr.radius + c.pad,
-                growth: if tr.is_moving() || {
-                    let v = tr.velocity();
-                    v[0].hypot(v[1]) >= c.min_speed
-                } {
+                growth: if tr.is_moving() || !tr.estimated_standing(c) {
                     c.growth
                         .unwrap_or_else(|| (c.growth_sigma * tr.sigma_v()).min(c.max_growth))
                 } else {
