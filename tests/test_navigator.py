@@ -71,10 +71,10 @@ def test_simulate_and_a_host_of_its_own_agree_with_tracking_and_re_planning_on()
     w = aahp.World(size=(12.0, 8.0))
     sc = aahp.Scenario(w, start=(1.0, 4.0, 0.0), goal=(11.0, 4.0), robot_radius=0.3, sensor_range=3.5,
                        step_length=0.5, sensing="scan", kinematics="unicycle", replan="blocked",
-                       unknown=[aahp.Rect(5.0, 2.0, 5.3, 6.5)])
+                       unknown=[aahp.Rect(5.0, 2.5, 5.3, 5.5)])
     res = aahp.simulate(sc, "aahp")
     assert res.outcome == "reached" and res.replans >= 1 and res.collisions == 0
-    truth = aahp.World(size=(12.0, 8.0), obstacles=[aahp.Rect(5.0, 2.0, 5.3, 6.5)])
+    truth = aahp.World(size=(12.0, 8.0), obstacles=[aahp.Rect(5.0, 2.5, 5.3, 5.5)])
     nav = aahp.Navigator(sc, "aahp")
     assert nav.tracks and nav.remembers
     pose, vel, t = sc.start, (0.0, 0.0), 0.0

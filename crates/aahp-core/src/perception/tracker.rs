@@ -114,9 +114,9 @@ pub struct TrackerConfig {
     /// more of it, which the filter read as motion: an unmapped 4.5 m wall became a 3.4 m disc
     /// moving at 1.5 m/s in front of the robot, and AAHP ended stuck 2 m before it
     /// (`tests/test_navigator.py`). Measured on development worlds (`docs/dynamic.md`, "Structure
-    /// the map lacks"): unknown boxes 0-59 6 -> 42 of 60 reached (1.0: 33, 0.6: 46), corridors
-    /// 5000-5099 95/4 -> 96/4 reached/collided, ROS-map walkers 0-99 79/20 -> 79/20; 0.5 loses
-    /// walkers (corridors 88/12).
+    /// the map lacks"), before `moved_chi2`: unknown boxes 0-59 6 -> 42 of 60 reached (1.0: 33,
+    /// 0.6: 46), corridors 5000-5099 95/4 -> 96/4 reached/collided, ROS-map walkers 0-99 79/20 ->
+    /// 79/20; 0.5 loses walkers (corridors 88/12). With `moved_chi2`, unknown boxes 24 of 60.
     pub max_radius: f64,
 }
 
@@ -474,8 +474,10 @@ impl Perception {
         let c = self.config;
         self.tracks.retain(|tr| t - tr.seen <= c.coast);
         if !walls.is_empty() {
-            // A track that is not moving within `gate` of structure was a piece of it, seen
-            // before the rest came into view: dropped (a moving track keeps its course).
+            // A track not moving within `gate` of structure was a piece of it, seen before the
+            // rest came into view: dropped. A moving track keeps its course (dropping those too
+            // lost walkers passing unmapped boxes: held-out corridors 7000-7019, 1 -> 2
+            // collisions).
             self.tracks.retain(|tr| {
                 tr.moving
                     || walls
