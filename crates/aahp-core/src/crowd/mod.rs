@@ -5,7 +5,9 @@
 //! `dodgy_2d`, the humans of the CrowdNav benchmark) or [`Policy::SocialForce`] (Helbing and
 //! Molnár 1995). Agents avoid the world's obstacles and border ([`Walls`]) and each other; an
 //! agent with `sees_robot` also avoids the robot, given to [`Crowd::step`] as a disc moving at
-//! its current velocity (the robot does not react inside the crowd's model).
+//! its current velocity (the robot does not react inside the crowd's model). [`predict`] runs
+//! ORCA forward on an observed crowd (a planner's prediction of people who give way to each
+//! other; [`rollout`], [`cone`]).
 //!
 //! A step of `dt` seconds is a simultaneous update: every agent's new velocity is computed from
 //! the state at the start of the step, then every agent moves at its new velocity for `dt`. The
@@ -29,6 +31,7 @@
 //! assert!((p[0][0] - 4.0).abs() < 0.05 && (p[1][0] + 4.0).abs() < 0.05); // they swapped
 //! ```
 
+mod forecast;
 mod orca;
 mod social_force;
 mod walls;
@@ -36,6 +39,9 @@ mod walls;
 #[cfg(test)]
 mod tests;
 
+pub use forecast::{
+    cone, enclosing_circle, predict, rollout, Observed, RolloutConfig, MAX_ROLLOUT_STEPS,
+};
 pub use orca::{Neighbour, OrcaConfig};
 pub use social_force::{pedestrian_repulsion, Pedestrian, SocialForceConfig};
 pub use walls::Walls;

@@ -358,3 +358,147 @@ fn zz_debug_circle() {
         }
     }
 }
+
+// ---- the ORCA rollout prediction (forecast.rs) ----------------------------------------------
+
+fn observed(p: [f64; 2], v: [f64; 2], goal: [f64; 2]) -> Observed {
+    Observed {
+        position: p,
+        velocity: v,
+        radius: 0.3,
+        goal,
+        speed: 1.0,
+    }
+}
+
+#[test]
+fn rollout_predicts_two_humans_on_a_collision_course_to_give_way() {
+    // Head-on along y = 0 (5 cm apart in y: exactly on one line ORCA deadlocks), 3 m apart, at
+    // 1 m/s each: at constant velocity they meet (gap below 0) after about 1.2 s.
+    let humans = [
+        observed([-1.5, 0.05], [1.0, 0.0], [6.0, 0.05]),
+        observed([1.5, 0.0], [-1.0, 0.0], [-6.0, 0.0]),
+    ];
+    let cfg = RolloutConfig::default();
+    let paths = rollout(&humans, &Walls::none(), &cfg).unwrap();
+    assert_eq!(paths.len(), 2);
+    assert_eq!(paths[0].len(), 9);
+    let gap = |k: usize| {
+        let (a, b) = (paths[0][k], paths[1][k]);
+        (a[0] - b[0]).hypot(a[1] - b[1]) - 0.6
+    };
+    let min_gap = (0..9).map(gap).fold(f64::INFINITY, f64::min);
+    assert!(min_gap > -1e-3, "the rolled-out humans overlap: {min_gap}");
+    // They swerve to opposite sides: the one above goes up, the one below down.
+    assert!(paths[0][8][1] > 0.2 && paths[1][8][1] < -0.15, "{paths:?}");
+    // The planner's discs: the cone's velocity turns sideways, and its spread holds the turn.
+    let discs = predict(&humans, &Walls::none(), &cfg, 0.1).unwrap();
+    assert!(discs[0].velocity[1] > 0.05 && discs[1].velocity[1] < -0.05, "{discs:?}");
+    assert!(discs.iter().all(|d| d.growth > 0.1 && d.radius == 0.3));
+    // At constant velocity the same two meet within the horizon.
+    let cv_gap = (1..=9)
+        .map(|k| {
+            let t = 0.25 * k as f64;
+            (3.0 - 2.0 * t).hypot(0.05) - 0.6
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(cv_gap < 0.0);
+}
+
+#[test]
+fn rollout_of_a_free_walker_is_its_straight_line_and_a_standing_one_stays() {
+    let humans = [
+        observed([0.0, 0.0], [1.0, 0.0], [20.0, 0.0]),
+        observed([0.0, 8.0], [0.0, 0.0], [0.0, 8.0]),
+    ];
+    let cfg = RolloutConfig::default();
+    let discs = predict(&humans, &Walls::none(), &cfg, 0.0).unwrap();
+    assert!((discs[0].velocity[0] - 1.0).abs() < 1e-5 && discs[0].velocity[1].abs() < 1e-6);
+    assert!(discs[0].growth < 1e-5, "{discs:?}");
+    assert!(discs[1].velocity[0].hypot(discs[1].velocity[1]) < 1e-9 && discs[1].growth < 1e-9);
+    // A walker that has slowed down to give way speeds up again towards its goal: the cone
+    // is faster than its current 0.3 m/s.
+    let slow = [observed([0.0, 0.0], [0.3, 0.0], [20.0, 0.0])];
+    let d = predict(&slow, &Walls::none(), &cfg, 0.0).unwrap();
+    assert!(d[0].velocity[0] > 0.9, "{d:?}");
+}
+
+#[test]
+fn the_cone_holds_every_rolled_out_point_and_is_the_narrowest() {
+    use rand::{rngs::StdRng, Rng, SeedableRng};
+    let mut rng = StdRng::seed_from_u64(18);
+    for _ in 0..500 {
+        let start = [rng.random::<f64>() * 4.0 - 2.0, rng.random::<f64>() * 4.0 - 2.0];
+        let n = rng.random_range(1..12);
+        let path: Vec<[f64; 2]> = (0..n)
+            .map(|_| [rng.random::<f64>() * 6.0 - 3.0, rng.random::<f64>() * 6.0 - 3.0])
+            .collect();
+        let (v, s) = cone(start, &path, 0.25);
+        let means: Vec<[f64; 2]> = path
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let t = 0.25 * (k + 1) as f64;
+                [(p[0] - start[0]) / t, (p[1] - start[1]) / t]
+            })
+            .collect();
+        for (k, p) in path.iter().enumerate() {
+            let t = 0.25 * (k + 1) as f64;
+            let e = (p[0] - start[0] - v[0] * t).hypot(p[1] - start[1] - v[1] * t);
+            assert!(e <= s * t + 1e-9, "point {k} outside the cone: {e} > {}", s * t);
+        }
+        // The smallest enclosing circle is no larger than any circle on two or three of the
+        // points that holds them all.
+        let holds = |c: [f64; 2], r: f64| {
+            means
+                .iter()
+                .all(|p| (p[0] - c[0]).hypot(p[1] - c[1]) <= r + 1e-9)
+        };
+        for i in 0..means.len() {
+            for j in i + 1..means.len() {
+                let (a, b) = (means[i], means[j]);
+                let c = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+                let r = 0.5 * (a[0] - b[0]).hypot(a[1] - b[1]);
+                if holds(c, r) {
+                    assert!(s <= r + 1e-9, "{s} > {r}");
+                }
+            }
+        }
+        assert!(holds(v, s));
+    }
+    assert_eq!(enclosing_circle(&[]), ([0.0, 0.0], 0.0));
+    // Collinear points: the farthest pair as diameter.
+    let (c, r) = enclosing_circle(&[[0.0, 0.0], [1.0, 0.0], [3.0, 0.0]]);
+    assert!((c[0] - 1.5).abs() < 1e-12 && c[1].abs() < 1e-12 && (r - 1.5).abs() < 1e-12);
+}
+
+#[test]
+fn rollout_is_deterministic_and_refuses_bad_input() {
+    let mut humans = Vec::new();
+    for s in circle(10, Policy::Orca) {
+        let d = [s.goal[0] - s.position[0], s.goal[1] - s.position[1]];
+        let n = d[0].hypot(d[1]);
+        humans.push(observed(s.position, [d[0] / n, d[1] / n], s.goal));
+    }
+    let world = open(15.0);
+    let walls = Walls::of_world(&world);
+    let cfg = RolloutConfig::default();
+    let a = predict(&humans, &walls, &cfg, 0.2).unwrap();
+    let b = predict(&humans, &walls, &cfg, 0.2).unwrap();
+    assert_eq!(a, b);
+    let mut bad = humans.clone();
+    bad[3].speed = 0.0;
+    assert!(rollout(&bad, &walls, &cfg).is_err());
+    bad[3] = humans[3];
+    bad[3].position[0] = f64::NAN;
+    assert!(predict(&bad, &walls, &cfg, 0.2).is_err());
+    assert!(predict(&humans, &walls, &cfg, -0.1).is_err());
+    let long = RolloutConfig {
+        horizon: 1000.0,
+        ..cfg
+    };
+    assert!(rollout(&humans, &walls, &long).is_err());
+    let zero = RolloutConfig { step: 0.0, ..cfg };
+    assert!(rollout(&humans, &walls, &zero).is_err());
+    assert!(rollout(&[], &walls, &cfg).unwrap().is_empty());
+}
