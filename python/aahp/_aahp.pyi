@@ -282,6 +282,19 @@ class Crowd:
     def __len__(self) -> int: ...
 
 @final
+class CrowdPredictor:
+    """The ORCA rollout prediction of an observed crowd (``aahp-core``'s ``crowd::predict``,
+    ``crowd::intent``)."""
+
+    def __new__(cls, world: WorldCore, horizon: float, step: float = ..., growth: float | None = ...,
+                current_growth: float | None = ...) -> CrowdPredictor: ...
+    def intent(self, history: npt.NDArray[np.float64]) -> tuple[float, float, float, bool]:
+        """``(goal_x, goal_y, speed, standing)`` read from a track ``(m, 3)``: t, x, y."""
+    def predict(self, humans: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """The planner's discs ``(2k, 6)`` (x, y, vx, vy, radius, growth; rolled out, then at the
+        current velocity) of ``humans`` ``(k, 9)``: x, y, vx, vy, radius, goal x, goal y, speed,
+        standing."""
+
 class OrcaRobot:
     """ORCA as the robot's policy (``aahp-core``'s ``crowd::orca_velocity``)."""
 

@@ -156,9 +156,105 @@ impl PyOrcaRobot {
     }
 }
 
+/// The ORCA rollout prediction of an observed crowd among a world's walls
+/// (`aahp._aahp.CrowdPredictor`; `aahp_core::crowd::predict` and `intent`).
+#[pyclass(name = "CrowdPredictor", module = "aahp._aahp")]
+pub struct PyCrowdPredictor {
+    walls: Walls,
+    config: crowd::RolloutConfig,
+    intent: crowd::IntentConfig,
+}
+
+#[pymethods]
+impl PyCrowdPredictor {
+    #[new]
+    #[pyo3(signature = (world, horizon, step=0.25, growth=None, current_growth=None))]
+    fn new(
+        world: &Bound<'_, PyWorld>,
+        horizon: f64,
+        step: f64,
+        growth: Option<f64>,
+        current_growth: Option<f64>,
+    ) -> Self {
+        let d = crowd::RolloutConfig::default();
+        Self {
+            walls: Walls::of_world(world.get().world()),
+            config: crowd::RolloutConfig {
+                horizon,
+                step,
+                growth: growth.unwrap_or(d.growth),
+                current_growth: current_growth.unwrap_or(d.current_growth),
+                ..d
+            },
+            intent: crowd::IntentConfig::default(),
+        }
+    }
+
+    /// `(goal_x, goal_y, speed, standing)` read from a track `(m, 3)`: `t, x, y` rows.
+    fn intent(&self, history: PyReadonlyArray2<'_, f64>) -> PyResult<(f64, f64, f64, bool)> {
+        let h = history.as_array();
+        if h.ncols() != 3 {
+            return Err(crate::errors::to_py(aahp_core::Error::Shape(format!(
+                "history: expected (m, 3), got {:?}",
+                h.shape()
+            ))));
+        }
+        let rows: Vec<[f64; 3]> = h.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
+        let it = crowd::intent(&rows, &self.intent).py()?;
+        Ok((it.goal[0], it.goal[1], it.speed, it.standing))
+    }
+
+    /// The planner's discs `(2k, 6)` (`x, y, vx, vy, radius, growth`: the rolled-out ones, then
+    /// the current-velocity ones) of the humans `(k, 9)`: `(x, y, vx, vy, radius, goal_x,
+    /// goal_y, speed, standing)` each (`standing` 0 or 1).
+    fn predict<'py>(
+        &self,
+        py: Python<'py>,
+        humans: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let h = humans.as_array();
+        if h.ncols() != 9 {
+            return Err(crate::errors::to_py(aahp_core::Error::Shape(format!(
+                "humans: expected (k, 9), got {:?}",
+                h.shape()
+            ))));
+        }
+        let obs: Vec<crowd::Observed> = h
+            .rows()
+            .into_iter()
+            .map(|r| crowd::Observed {
+                position: [r[0], r[1]],
+                velocity: [r[2], r[3]],
+                radius: r[4],
+                goal: [r[5], r[6]],
+                speed: r[7],
+                standing: r[8] != 0.0,
+            })
+            .collect();
+        let discs = crowd::predict(&obs, &self.walls, &self.config).py()?;
+        let flat: Vec<f64> = discs
+            .iter()
+            .flat_map(|d| {
+                [
+                    d.center[0],
+                    d.center[1],
+                    d.velocity[0],
+                    d.velocity[1],
+                    d.radius,
+                    d.growth,
+                ]
+            })
+            .collect();
+        Ok(numpy::ndarray::Array2::from_shape_vec((discs.len(), 6), flat)
+            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?
+            .into_pyarray(py))
+    }
+}
+
 /// Register this module's classes.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyCrowd>()?;
+    m.add_class::<PyCrowdPredictor>()?;
     m.add_class::<PyOrcaRobot>()?;
     Ok(())
 }

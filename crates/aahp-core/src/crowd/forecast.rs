@@ -41,6 +41,8 @@ pub struct Observed {
     pub goal: [f64; 2],
     /// Its preferred (and largest) speed (m/s), `> 0`.
     pub speed: f64,
+    /// It stands still (at its goal, as far as can be told): its disc does not grow.
+    pub standing: bool,
 }
 
 /// The rollout's parameters.
@@ -52,6 +54,14 @@ pub struct RolloutConfig {
     pub step: f64,
     /// ORCA's parameters (CrowdNav's, as the crowd's).
     pub orca: OrcaConfig,
+    /// Growth (m/s) added to the rolled-out disc's spread: the model's own uncertainty (a
+    /// human's goal is a guess, and ORCA is not exactly what it will do). 0.3: chosen on
+    /// development seeds 0-999 of circle crossing (`docs/crowds.md`).
+    pub growth: f64,
+    /// Growth (m/s) of the second disc [`predict`] gives each human, at its current velocity:
+    /// the rollout is only as good as the guessed goal, and the current velocity is what is
+    /// known. 0.2 (the constant-velocity prediction's growth before the rollout).
+    pub current_growth: f64,
 }
 
 impl Default for RolloutConfig {
@@ -60,6 +70,8 @@ impl Default for RolloutConfig {
             horizon: 2.25,
             step: 0.25,
             orca: OrcaConfig::default(),
+            growth: 0.3,
+            current_growth: 0.2,
         }
     }
 }
@@ -75,6 +87,16 @@ impl RolloutConfig {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::InvalidValue(format!(
                     "rollout {name} must be finite and > 0, got {v}"
+                )));
+            }
+        }
+        for (name, v) in [
+            ("growth", self.growth),
+            ("current_growth", self.current_growth),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::InvalidValue(format!(
+                    "prediction {name} must be finite and >= 0, got {v}"
                 )));
             }
         }
@@ -267,35 +289,142 @@ fn circumcircle(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> ([f64; 2], f64) {
     ([a[0] + ux, a[1] + uy], ux.hypot(uy))
 }
 
-/// Each human as the planner's moving disc, predicted by [`rollout`] and [`cone`]: centre and
-/// radius now, the cone's velocity, and a growth of the cone's spread plus `growth` (m/s, the
-/// model's own uncertainty: a human's goal is a guess, and ORCA is not what it will do exactly).
+/// Each human as two of the planner's moving discs: first (indices `0..k`) the disc predicted
+/// by [`rollout`] and [`cone`] (centre and radius now, the cone's velocity, a growth of the
+/// cone's spread plus [`RolloutConfig::growth`]), then (`k..2k`) the disc at its current velocity
+/// growing at [`RolloutConfig::current_growth`]. The robot keeps clear of both: where ORCA says
+/// the human goes and where it goes now. A standing human's discs do not grow beyond the cone's
+/// spread.
 ///
 /// # Errors
-/// As [`rollout`]; [`Error::InvalidValue`] for a negative or non-finite `growth`.
+/// As [`rollout`].
 pub fn predict(
     humans: &[Observed],
     walls: &Walls,
     config: &RolloutConfig,
-    growth: f64,
 ) -> Result<Vec<MovingDisc>> {
-    if !(growth.is_finite() && growth >= 0.0) {
-        return Err(Error::InvalidValue(format!(
-            "prediction growth must be finite and >= 0, got {growth}"
-        )));
-    }
     let paths = rollout(humans, walls, config)?;
-    Ok(humans
-        .iter()
-        .zip(&paths)
-        .map(|(h, path)| {
-            let (v, spread) = cone(h.position, path, config.step);
-            MovingDisc {
-                center: h.position,
-                velocity: v,
-                radius: h.radius,
-                growth: growth + spread,
-            }
-        })
-        .collect())
+    let rolled = humans.iter().zip(&paths).map(|(h, path)| {
+        let (v, spread) = cone(h.position, path, config.step);
+        MovingDisc {
+            center: h.position,
+            velocity: v,
+            radius: h.radius,
+            growth: spread + if h.standing { 0.0 } else { config.growth },
+        }
+    });
+    let current = humans.iter().map(|h| MovingDisc {
+        center: h.position,
+        velocity: h.velocity,
+        radius: h.radius,
+        growth: if h.standing {
+            0.0
+        } else {
+            config.current_growth
+        },
+    });
+    Ok(rolled.chain(current).collect())
+}
+
+/// How [`intent`] reads a human's goal from its track.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntentConfig {
+    /// A human that moved less than [`IntentConfig::still_distance`] over this long (s) stands
+    /// (in the benchmark, at its goal): 0.5.
+    pub still_time: f64,
+    /// See [`IntentConfig::still_time`] (m): 0.025.
+    pub still_distance: f64,
+    /// A step at this fraction of the fastest speed seen or more was walked freely, towards the
+    /// goal (ORCA keeps the preferred velocity when nobody is in the way): 0.95.
+    pub free_fraction: f64,
+    /// The goal is put this far (m) ahead along the last free step's heading: 50 (a heading,
+    /// not a point; its distance is not known).
+    pub goal_reach: f64,
+}
+
+impl Default for IntentConfig {
+    fn default() -> Self {
+        Self {
+            still_time: 0.5,
+            still_distance: 0.025,
+            free_fraction: 0.95,
+            goal_reach: 50.0,
+        }
+    }
+}
+
+/// What a human seems to want, read from its track.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Intent {
+    /// Where it seems to walk to (m): its position when standing.
+    pub goal: [f64; 2],
+    /// Its preferred speed (m/s): the fastest seen (at least 0.1).
+    pub speed: f64,
+    /// It stands still, or has not been seen moving.
+    pub standing: bool,
+}
+
+/// The goal and speed a human seems to have, from its track `history` (`(t, x, y)` rows in
+/// increasing time, the last one now): an ORCA human walks at its preferred velocity when
+/// nobody is in its way, so its fastest speed seen is its preferred speed and the heading of
+/// its last step at about that speed ([`IntentConfig::free_fraction`]) points to its goal.
+/// Standing ([`IntentConfig::still_time`]) or never seen moving: the goal is where it is.
+///
+/// # Errors
+/// [`Error::InvalidValue`] for an empty or non-finite history, or times out of order.
+pub fn intent(history: &[[f64; 3]], config: &IntentConfig) -> Result<Intent> {
+    let ok = !history.is_empty()
+        && history.iter().flatten().all(|x| x.is_finite())
+        && history.windows(2).all(|w| w[1][0] >= w[0][0]);
+    if !ok {
+        return Err(Error::InvalidValue(
+            "intent: the history must be finite (t, x, y) rows in increasing time".into(),
+        ));
+    }
+    let last = history[history.len() - 1];
+    let now = [last[1], last[2]];
+    let step_speed = |w: &[[f64; 3]]| {
+        let dt = w[1][0] - w[0][0];
+        (dt > 0.0).then(|| (w[1][1] - w[0][1]).hypot(w[1][2] - w[0][2]) / dt)
+    };
+    let speed = history
+        .windows(2)
+        .filter_map(step_speed)
+        .fold(0.0, f64::max);
+    // The centre `still_time` ago (linear between rows; the first row before the track began).
+    let t_back = last[0] - config.still_time;
+    let back = match history.iter().rposition(|r| r[0] <= t_back) {
+        None => [history[0][1], history[0][2]],
+        Some(j) if j + 1 < history.len() && history[j + 1][0] > history[j][0] => {
+            let (a, b) = (history[j], history[j + 1]);
+            let u = (t_back - a[0]) / (b[0] - a[0]);
+            [a[1] + u * (b[1] - a[1]), a[2] + u * (b[2] - a[2])]
+        }
+        Some(j) => [history[j][1], history[j][2]],
+    };
+    let long_enough = last[0] - history[0][0] >= config.still_time;
+    let still = long_enough && (now[0] - back[0]).hypot(now[1] - back[1]) <= config.still_distance;
+    let free = history
+        .windows(2)
+        .rev()
+        .find(|w| step_speed(w).is_some_and(|s| s > 0.0 && s >= config.free_fraction * speed));
+    match free {
+        Some(w) if !still && speed > 0.0 => {
+            let d = [w[1][1] - w[0][1], w[1][2] - w[0][2]];
+            let n = d[0].hypot(d[1]);
+            Ok(Intent {
+                goal: [
+                    now[0] + d[0] / n * config.goal_reach,
+                    now[1] + d[1] / n * config.goal_reach,
+                ],
+                speed: speed.max(0.1),
+                standing: false,
+            })
+        }
+        _ => Ok(Intent {
+            goal: now,
+            speed: speed.max(0.1),
+            standing: true,
+        }),
+    }
 }

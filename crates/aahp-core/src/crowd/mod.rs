@@ -40,7 +40,8 @@ mod walls;
 mod tests;
 
 pub use forecast::{
-    cone, enclosing_circle, predict, rollout, Observed, RolloutConfig, MAX_ROLLOUT_STEPS,
+    cone, enclosing_circle, intent, predict, rollout, Intent, IntentConfig, Observed,
+    RolloutConfig, MAX_ROLLOUT_STEPS,
 };
 pub use orca::{Neighbour, OrcaConfig};
 pub use social_force::{pedestrian_repulsion, Pedestrian, SocialForceConfig};

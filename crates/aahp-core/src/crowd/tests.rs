@@ -368,6 +368,7 @@ fn observed(p: [f64; 2], v: [f64; 2], goal: [f64; 2]) -> Observed {
         radius: 0.3,
         goal,
         speed: 1.0,
+        standing: false,
     }
 }
 
@@ -391,10 +392,19 @@ fn rollout_predicts_two_humans_on_a_collision_course_to_give_way() {
     assert!(min_gap > -1e-3, "the rolled-out humans overlap: {min_gap}");
     // They swerve to opposite sides: the one above goes up, the one below down.
     assert!(paths[0][8][1] > 0.2 && paths[1][8][1] < -0.15, "{paths:?}");
-    // The planner's discs: the cone's velocity turns sideways, and its spread holds the turn.
-    let discs = predict(&humans, &Walls::none(), &cfg, 0.1).unwrap();
+    // The planner's discs: the cone's velocity turns sideways, and its spread holds the turn;
+    // then each human at its current velocity.
+    let cfg = RolloutConfig {
+        growth: 0.1,
+        current_growth: 0.2,
+        ..cfg
+    };
+    let discs = predict(&humans, &Walls::none(), &cfg).unwrap();
+    assert_eq!(discs.len(), 4);
     assert!(discs[0].velocity[1] > 0.05 && discs[1].velocity[1] < -0.05, "{discs:?}");
-    assert!(discs.iter().all(|d| d.growth > 0.1 && d.radius == 0.3));
+    assert!(discs[..2].iter().all(|d| d.growth > 0.1 && d.radius == 0.3));
+    assert_eq!(discs[2].velocity, [1.0, 0.0]);
+    assert_eq!(discs[3].growth, 0.2);
     // At constant velocity the same two meet within the horizon.
     let cv_gap = (1..=9)
         .map(|k| {
@@ -409,17 +419,25 @@ fn rollout_predicts_two_humans_on_a_collision_course_to_give_way() {
 fn rollout_of_a_free_walker_is_its_straight_line_and_a_standing_one_stays() {
     let humans = [
         observed([0.0, 0.0], [1.0, 0.0], [20.0, 0.0]),
-        observed([0.0, 8.0], [0.0, 0.0], [0.0, 8.0]),
+        Observed {
+            standing: true,
+            ..observed([0.0, 8.0], [0.0, 0.0], [0.0, 8.0])
+        },
     ];
-    let cfg = RolloutConfig::default();
-    let discs = predict(&humans, &Walls::none(), &cfg, 0.0).unwrap();
+    let cfg = RolloutConfig {
+        growth: 0.0,
+        ..RolloutConfig::default()
+    };
+    let discs = predict(&humans, &Walls::none(), &cfg).unwrap();
+    // A standing human's discs do not grow, a walker's current-velocity disc does.
+    assert!(discs[3].growth == 0.0 && discs[2].growth == 0.2);
     assert!((discs[0].velocity[0] - 1.0).abs() < 1e-5 && discs[0].velocity[1].abs() < 1e-6);
     assert!(discs[0].growth < 1e-5, "{discs:?}");
     assert!(discs[1].velocity[0].hypot(discs[1].velocity[1]) < 1e-9 && discs[1].growth < 1e-9);
     // A walker that has slowed down to give way speeds up again towards its goal: the cone
     // is faster than its current 0.3 m/s.
     let slow = [observed([0.0, 0.0], [0.3, 0.0], [20.0, 0.0])];
-    let d = predict(&slow, &Walls::none(), &cfg, 0.0).unwrap();
+    let d = predict(&slow, &Walls::none(), &cfg).unwrap();
     assert!(d[0].velocity[0] > 0.9, "{d:?}");
 }
 
@@ -483,16 +501,20 @@ fn rollout_is_deterministic_and_refuses_bad_input() {
     let world = open(15.0);
     let walls = Walls::of_world(&world);
     let cfg = RolloutConfig::default();
-    let a = predict(&humans, &walls, &cfg, 0.2).unwrap();
-    let b = predict(&humans, &walls, &cfg, 0.2).unwrap();
+    let a = predict(&humans, &walls, &cfg).unwrap();
+    let b = predict(&humans, &walls, &cfg).unwrap();
     assert_eq!(a, b);
     let mut bad = humans.clone();
     bad[3].speed = 0.0;
     assert!(rollout(&bad, &walls, &cfg).is_err());
     bad[3] = humans[3];
     bad[3].position[0] = f64::NAN;
-    assert!(predict(&bad, &walls, &cfg, 0.2).is_err());
-    assert!(predict(&humans, &walls, &cfg, -0.1).is_err());
+    assert!(predict(&bad, &walls, &cfg).is_err());
+    let negative = RolloutConfig {
+        growth: -0.1,
+        ..cfg
+    };
+    assert!(predict(&humans, &walls, &negative).is_err());
     let long = RolloutConfig {
         horizon: 1000.0,
         ..cfg
@@ -501,4 +523,31 @@ fn rollout_is_deterministic_and_refuses_bad_input() {
     let zero = RolloutConfig { step: 0.0, ..cfg };
     assert!(rollout(&humans, &walls, &zero).is_err());
     assert!(rollout(&[], &walls, &cfg).unwrap().is_empty());
+}
+
+#[test]
+fn intent_is_the_heading_of_the_last_free_step_and_standing_is_told() {
+    let cfg = IntentConfig::default();
+    // Walked east at 1 m/s, then slowed to 0.4 m/s heading north-east (giving way): the goal is
+    // read east, at the fastest speed seen, 50 m ahead of where it is now.
+    let h = [
+        [0.0, 0.0, 0.0],
+        [0.25, 0.25, 0.0],
+        [0.5, 0.5, 0.0],
+        [0.75, 0.5 + 0.1 / 2f64.sqrt(), 0.1 / 2f64.sqrt()],
+    ];
+    let it = intent(&h, &cfg).unwrap();
+    assert!(!it.standing && (it.speed - 1.0).abs() < 1e-12);
+    let now = [h[3][1], h[3][2]];
+    assert!((it.goal[0] - now[0] - 50.0).abs() < 1e-9 && (it.goal[1] - now[1]).abs() < 1e-9);
+    // Then stood for 0.5 s (within 2.5 cm): standing, its goal where it is.
+    let mut s = h.to_vec();
+    s.push([1.0, now[0] + 0.01, now[1]]);
+    s.push([1.25, now[0] + 0.01, now[1]]);
+    let it = intent(&s, &cfg).unwrap();
+    assert!(it.standing && it.goal == [now[0] + 0.01, now[1]]);
+    // Never seen moving: standing.
+    assert!(intent(&[[0.0, 3.0, 4.0]], &cfg).unwrap().standing);
+    assert!(intent(&[], &cfg).is_err());
+    assert!(intent(&[[1.0, 0.0, 0.0], [0.5, 1.0, 0.0]], &cfg).is_err());
 }
