@@ -66,6 +66,18 @@ class Track:
         self.times: list[float] = [0.0]
         self.centers: list[tuple[float, float]] = [(float(mover.shape.cx), float(mover.shape.cy))]
         self.velocity = (0.0, 0.0)
+        self.stepper: CrowdStepper | None = None  # the crowd it belongs to
+
+    def history(self, t: float) -> np.ndarray:
+        """The recorded track up to ``t``, ``(K, 3)``: time, x, y (what has been seen of it)."""
+        k = bisect.bisect_right(self.times, t + 1e-9)
+        return np.column_stack([self.times[:k], np.asarray(self.centers[:k]).reshape(-1, 2)])
+
+    def predictor(self, scenario: Any, dt: float) -> Any:
+        """The crowd's ORCA rollout predictor (``aahp._aahp.CrowdPredictor``) for decisions of
+        ``dt`` s and ``scenario.dwell`` (built once per episode)."""
+        assert self.stepper is not None
+        return self.stepper.predictor(scenario, dt)
 
     def _record(self, t: float, c: tuple[float, float], v: tuple[float, float]) -> None:
         self.times.append(t)
@@ -123,6 +135,9 @@ class CrowdStepper:
         self.scenario = scenario
         self.time_step = float(time_step)
         self.tracks = [Track(m) for m in scenario.movers if m.reactive]
+        for tr in self.tracks:
+            tr.stepper = self
+        self._predictor: tuple[float, Any] | None = None
         it = iter(self.tracks)
         self.movers: list[Any] = [next(it) if m.reactive else m for m in scenario.movers]
         self.t = 0.0
@@ -137,6 +152,16 @@ class CrowdStepper:
                 specs.append((t.centers[0][0], t.centers[0][1], m.goal[0], m.goal[1], t.radius, m.speed, m.policy,
                               m.sees_robot, [(float(x), float(y)) for x, y in m.waypoints]))
             self._core = _aahp.Crowd(scenario._world_core(), specs, self.time_step)
+
+    def predictor(self, scenario: Any, dt: float) -> Any:
+        """The ORCA rollout predictor of this crowd for decisions of ``dt`` s: over ``dt +
+        scenario.dwell``, the current-velocity discs growing at ``track_growth``."""
+        if self._predictor is None or self._predictor[0] != dt:
+            from aahp.tracking import _growth
+
+            self._predictor = (dt, _aahp.CrowdPredictor(scenario._world_core(), dt + scenario.dwell, self.time_step,
+                                                        current_growth=_growth(scenario)))
+        return self._predictor[1]
 
     def advance(self, a: Sequence[float], b: Sequence[float], t0: float, t1: float, radius: float) -> None:
         """Step the crowd over ``[t0, t1]`` while the robot (a disc of ``radius``) moves from
@@ -240,4 +265,28 @@ def crowd_metrics(
     return total / T, best
 
 
-__all__ = ["DISCOMFORT_DISTANCE", "TIME_STEP", "CrowdStepper", "Track", "crowd_metrics"]
+__all__ = ["DISCOMFORT_DISTANCE", "TIME_STEP", "CrowdStepper", "Track", "crowd_metrics", "orca_prediction"]
+
+
+
+def orca_prediction(scenario: Any, t: float, dt: float, movers: Sequence[Any], rows: np.ndarray) -> np.ndarray:
+    """World sensing with ``predict="orca"``: ``rows`` (:func:`aahp.tracking.exact_discs`, one per
+    mover) with each reactive mover's disc replaced by the one ORCA run forward on the observed
+    crowd predicts (``aahp-core``'s ``crowd::predict``), and each reactive mover's disc at its
+    current velocity appended (growing at ``track_growth``). What is observed of a human is what
+    world sensing gives (its position, velocity and radius) and its track so far, from which
+    ``crowd::intent`` reads the heading of its goal and its preferred speed; its true goal is not
+    used."""
+    idx = [i for i, m in enumerate(movers) if isinstance(m, Track)]
+    if not idx:
+        return rows
+    tracks = [movers[i] for i in idx]
+    predictor = tracks[0].predictor(scenario, dt)
+    humans = []
+    for i, tr in zip(idx, tracks):
+        gx, gy, speed, standing = predictor.intent(tr.history(t))
+        humans.append((*rows[i, :5], gx, gy, speed, float(standing)))
+    discs = predictor.predict(np.asarray(humans, dtype=np.float64))
+    out = np.array(rows, dtype=np.float64, copy=True)
+    out[idx] = discs[: len(idx)]
+    return np.vstack([out, discs[len(idx):]])

@@ -86,12 +86,14 @@ def _benchmark_scenario(kind: str, seed: int, humans: list[tuple[float, float, f
     world = World(size=(2 * HALF_MAP, 2 * HALF_MAP), origin=(-HALF_MAP, -HALF_MAP))
     seen = "visible" if sees_robot else "invisible"
     kw: dict[str, Any] = dict(
-        # The robot's settings for crowds, chosen on development seeds 0-99 (docs/crowds.md):
-        # candidates all round (it may step aside or back), and predicted human discs growing
-        # at 0.2 m/s (a human's velocity changes as it gives way to others).
+        # The robot's settings for crowds, chosen on development seeds (docs/crowds.md):
+        # candidates all round (it may step aside or back), predicted human discs growing at
+        # 0.2 m/s (a human's velocity changes as it gives way to others), and with world sensing
+        # the humans predicted by ORCA run forward on the observed crowd as well (predict="orca").
         fov=2 * math.pi,
         n_candidates=145,
         track_growth=0.2,
+        predict="orca",
         robot_speed=ROBOT_SPEED,
         time_limit=TIME_LIMIT,
         goal_tolerance=ROBOT_RADIUS,

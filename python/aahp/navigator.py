@@ -218,7 +218,7 @@ class Navigator:
                 (self.step_time, sc.dwell),
                 sc.margin,
             )
-        predicting = sc.predict in ("auto", "linear")
+        predicting = sc.predict in ("auto", "linear", "orca")
         self.tracker = ScanTracker(sc, growth=sc.track_growth) if predicting else None
         self.replanner = Replanner(sc) if sc.replan == "blocked" and self.reference is not None else None
         self.current_reference = self.reference
@@ -253,8 +253,8 @@ class Navigator:
 
     def imaged(self, discs: np.ndarray | None) -> np.ndarray | None:
         """Moving discs plus their mirror images in the mapped walls their course meets
-        (``predict="auto"``)."""
-        if discs is None or not len(discs) or self.scenario.predict != "auto":
+        (``predict="auto"`` or ``"orca"``)."""
+        if discs is None or not len(discs) or self.scenario.predict not in ("auto", "orca"):
             return discs
         return wall_images(self.scenario.world, discs, self.horizon)
 

@@ -38,7 +38,7 @@ MOTION: dict[str, float] = _aahp.motion_defaults()
 SENSING = ("world", "scan")
 RECOVERY = ("auto", "none", "rotate")
 REPLAN = ("never", "blocked")
-PREDICT = ("auto", "linear", "none")
+PREDICT = ("auto", "linear", "none", "orca")
 KINEMATICS = ("jump", "unicycle")
 #: Most lidar scans the tracker takes per step (``scan_rate`` times the step's duration, capped).
 MAX_SCANS_PER_STEP = 64
@@ -101,14 +101,17 @@ class Scenario:
         6 mm for a 0.2 m robot with 0.5 m steps and a 360-ray lidar). A decision never uses more
         than the robot's own clearance in its scan beyond its radius (a robot already inside the
         margin can still move away).
-    predict : {"auto", "linear", "none"}, default "auto"
+    predict : {"auto", "linear", "none", "orca"}, default "auto"
         How the planner sees moving obstacles: "auto" gives it each mover as a disc moving at its
         velocity, checked in space and time over the step (exact with ``sensing="world"``,
         tracked from the scans with ``sensing="scan"``; see :mod:`aahp.tracking`), plus the
         disc's mirror image in a mapped wall its course runs into (a mover turns there);
         "linear" the discs alone (straight on, through walls); "none" shows movers only where
-        they stand (a purely reactive planner). No effect without movers (world sensing) or
-        without unexplained scan hits (scan sensing).
+        they stand (a purely reactive planner). "orca" is "auto" except that with
+        ``sensing="world"`` each reactive mover (a person, ``Mover(policy=...)``) is predicted by
+        running ORCA forward on the observed crowd, plus a disc at its current velocity
+        (:func:`aahp.crowd.orca_prediction`; the crowd scenario kinds, ``docs/crowds.md``). No
+        effect without movers (world sensing) or without unexplained scan hits (scan sensing).
     scan_rate : float, default 10.0
         Hz of the simulated lidar with ``sensing="scan"`` and prediction: the tracker also takes
         the scans between two decisions (taken from the robot's pose along the move), as a

@@ -311,7 +311,7 @@ class _Host:
         self.fov, self.rays = sc.lidar
         self.inc = self.fov / (self.rays - 1) if self.rays > 1 else 0.0
         self.scan_only = sc.sensing == "scan"
-        self.exact_movers = sc.predict in ("auto", "linear") and not self.scan_only and bool(sc.movers)
+        self.exact_movers = sc.predict in ("auto", "linear", "orca") and not self.scan_only and bool(sc.movers)
         self.unicycle = sc.kinematics == "unicycle"
         self.dt = nav.step_time if not self.unicycle else nav.period
         # Jump: the lidar's scans between two decisions (at scan_rate) feed the tracker too.

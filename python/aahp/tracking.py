@@ -61,7 +61,12 @@ def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None) -> np.nd
         v = ((c1[0] - c0[0]) / dt, (c1[1] - c0[1]) / dt) if dt > 0 else (0.0, 0.0)
         row = (c0[0], c0[1], v[0], v[1], m.bounding_radius)
         out.append((*row, _growth(scenario) if r else 0.0) if any(reactive) else row)
-    return np.asarray(out, dtype=np.float64).reshape(-1, 6 if any(reactive) else 5)
+    rows = np.asarray(out, dtype=np.float64).reshape(-1, 6 if any(reactive) else 5)
+    if scenario.predict == "orca" and any(reactive):
+        from aahp.crowd import orca_prediction  # people predicted by ORCA run forward
+
+        return orca_prediction(scenario, t, dt, ms, rows)
+    return rows
 
 
 def _pose(pose: Any) -> tuple[float, float, float]:
