@@ -4,6 +4,7 @@ code."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -221,3 +222,78 @@ def test_crowd_scenario_round_trips_through_toml():
     sc = circle_crossing(3, sees_robot=True)
     back = scenario_from_dict(tomllib.loads(scenario_to_toml(sc)))
     assert back.movers == sc.movers and back.time_limit == 25.0 and back.track_growth == 0.2
+
+
+# ---- the ORCA rollout prediction (predict="orca", the crowd settings) ----------------------------
+
+
+def test_the_crowd_kinds_predict_people_with_orca():
+    assert circle_crossing(0).predict == square_crossing(0).predict == "orca"
+
+
+#: Development seeds (circle crossing, invisible, 5 humans) in which the constant-velocity
+#: prediction ran into a human (docs/crowds.md, "The ORCA rollout prediction").
+_CV_COLLIDED = (51, 82, 113, 143, 172)
+
+
+def test_the_crowd_settings_reach_the_goal_where_constant_velocity_collided():
+    from aahp.crowd_worlds import crowd_planner
+
+    for seed in _CV_COLLIDED:
+        res = aahp.simulate(circle_crossing(seed), crowd_planner())
+        assert res.outcome == "reached" and res.collisions == 0, (seed, res.reason)
+        assert res.min_separation > 0
+    # The same episodes with the constant-velocity prediction alone collide: what the test checks
+    # is the prediction, not luck of the seeds.
+    old = [aahp.simulate(circle_crossing(s, predict="auto"), crowd_planner()).outcome for s in _CV_COLLIDED]
+    assert old.count("collision") >= 4, old
+
+
+def test_orca_prediction_discs():
+    from aahp.crowd import Track, orca_prediction
+    from aahp.tracking import exact_discs
+
+    sc = circle_crossing(3)
+    crowd = CrowdStepper(sc)
+    # At the start nobody has been seen moving: every human stands, its discs do not grow.
+    d0 = exact_discs(sc, 0.0, sc.step, crowd.movers)
+    assert d0.shape == (10, 6) and (d0[:, 5] == 0).all()
+    a, b = (0.0, -4.0), (0.0, -3.75)
+    for k in range(8):
+        crowd.advance(a, b, 0.25 * k, 0.25 * (k + 1), sc.robot_radius)
+        a = b
+    t = 2.0
+    d = exact_discs(sc, t, sc.step, crowd.movers)
+    cv = exact_discs(dataclasses.replace(sc, predict="auto"), t, sc.step, crowd.movers)
+    assert d.shape == (10, 6)
+    # Rolled out (first 5): centre and radius now, growth 0.3 plus the cone's spread; then each
+    # human at its current velocity growing at track_growth (0.2), as predict="auto" has it.
+    np.testing.assert_array_equal(d[:5, [0, 1, 4]], cv[:, [0, 1, 4]])
+    assert (d[:5, 5] >= 0.3).all()
+    np.testing.assert_array_equal(d[5:], cv)
+    # Walking humans: the rolled-out velocity is about a walking speed.
+    assert (np.hypot(d[:5, 2], d[:5, 3]) > 0.3).all()
+    # The intent read from a track: the heading of its goal at its preferred speed (1 m/s).
+    # The intent read from a track: the heading of its last step at about its fastest speed
+    # seen (ORCA keeps the preferred velocity when it can), close to the true goal's heading;
+    # its preferred speed the fastest seen (these humans give way from the start: under 1 m/s).
+    for tr in crowd.movers:
+        assert isinstance(tr, Track)
+        h = tr.history(t)
+        fastest = float(np.max(np.hypot(*np.diff(h[:, 1:], axis=0).T) / np.diff(h[:, 0])))
+        gx, gy, speed, standing = tr.predictor(sc, sc.step).intent(h)
+        assert not standing and speed == pytest.approx(fastest) and 0.5 < speed <= 1.0 + 1e-9
+        c = tr.center_at(t)
+        true_heading = math.atan2(tr.mover.goal[1] - c[1], tr.mover.goal[0] - c[0])
+        assert abs(math.remainder(math.atan2(gy - c[1], gx - c[0]) - true_heading, math.tau)) < 0.45
+    assert orca_prediction(sc, t, sc.step, [], np.zeros((0, 6))).shape == (0, 6)
+
+
+def test_orca_prediction_leaves_route_movers_and_scan_sensing_alone():
+    sc = aahp.scenario("corridor_crossing")
+    a = aahp.simulate(sc, "aahp")
+    b = aahp.simulate(dataclasses.replace(sc, predict="orca"), "aahp")
+    np.testing.assert_array_equal(a.path, b.path)
+    s1 = aahp.simulate(circle_crossing(5, sensing="scan"), "aahp")
+    s2 = aahp.simulate(circle_crossing(5, sensing="scan", predict="auto"), "aahp")
+    np.testing.assert_array_equal(s1.path, s2.path)
