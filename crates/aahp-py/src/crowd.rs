@@ -245,9 +245,11 @@ impl PyCrowdPredictor {
                 ]
             })
             .collect();
-        Ok(numpy::ndarray::Array2::from_shape_vec((discs.len(), 6), flat)
-            .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?
-            .into_pyarray(py))
+        Ok(
+            numpy::ndarray::Array2::from_shape_vec((discs.len(), 6), flat)
+                .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?
+                .into_pyarray(py),
+        )
     }
 }
 

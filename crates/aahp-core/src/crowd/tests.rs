@@ -401,7 +401,10 @@ fn rollout_predicts_two_humans_on_a_collision_course_to_give_way() {
     };
     let discs = predict(&humans, &Walls::none(), &cfg).unwrap();
     assert_eq!(discs.len(), 4);
-    assert!(discs[0].velocity[1] > 0.05 && discs[1].velocity[1] < -0.05, "{discs:?}");
+    assert!(
+        discs[0].velocity[1] > 0.05 && discs[1].velocity[1] < -0.05,
+        "{discs:?}"
+    );
     assert!(discs[..2].iter().all(|d| d.growth > 0.1 && d.radius == 0.3));
     assert_eq!(discs[2].velocity, [1.0, 0.0]);
     assert_eq!(discs[3].growth, 0.2);
@@ -446,10 +449,18 @@ fn the_cone_holds_every_rolled_out_point_and_is_the_narrowest() {
     use rand::{rngs::StdRng, Rng, SeedableRng};
     let mut rng = StdRng::seed_from_u64(18);
     for _ in 0..500 {
-        let start = [rng.random::<f64>() * 4.0 - 2.0, rng.random::<f64>() * 4.0 - 2.0];
+        let start = [
+            rng.random::<f64>() * 4.0 - 2.0,
+            rng.random::<f64>() * 4.0 - 2.0,
+        ];
         let n = rng.random_range(1..12);
         let path: Vec<[f64; 2]> = (0..n)
-            .map(|_| [rng.random::<f64>() * 6.0 - 3.0, rng.random::<f64>() * 6.0 - 3.0])
+            .map(|_| {
+                [
+                    rng.random::<f64>() * 6.0 - 3.0,
+                    rng.random::<f64>() * 6.0 - 3.0,
+                ]
+            })
             .collect();
         let (v, s) = cone(start, &path, 0.25);
         let means: Vec<[f64; 2]> = path
@@ -463,7 +474,11 @@ fn the_cone_holds_every_rolled_out_point_and_is_the_narrowest() {
         for (k, p) in path.iter().enumerate() {
             let t = 0.25 * (k + 1) as f64;
             let e = (p[0] - start[0] - v[0] * t).hypot(p[1] - start[1] - v[1] * t);
-            assert!(e <= s * t + 1e-9, "point {k} outside the cone: {e} > {}", s * t);
+            assert!(
+                e <= s * t + 1e-9,
+                "point {k} outside the cone: {e} > {}",
+                s * t
+            );
         }
         // The smallest enclosing circle is no larger than any circle on two or three of the
         // points that holds them all.
