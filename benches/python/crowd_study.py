@@ -8,14 +8,17 @@ development seeds 0-99 (circle crossing, invisible, 5 humans), which this script
 Policies: AAHP with the crowd weights (``aahp.crowd_worlds.crowd_planner``) with world and scan
 sensing; the fixed-weight ablation (AHP with W_obj1 on AAHP's A* target, ``"ahp-astar"``, as in
 ``docs/dynamic.md``) with world sensing; DWA, ORCA and pure pursuit with world sensing; the
-default AAHP (equal global weights) in the target cell only.
+default AAHP (equal global weights) in the target cell only. World sensing predicts the humans
+with the crowd kinds' ``predict="orca"`` (ORCA run forward on the observed crowd), except for ORCA
+as the robot's policy, which sees the humans' current positions and velocities (``predict="auto"``:
+the paper's ORCA row; pure pursuit ignores the humans either way).
 
 Prints Markdown tables (success, collision, timeout with Wilson 95% intervals, mean time to
 goal over the successes, mean discomfort, mean min separation) and writes them to ``--out``.
 
 Usage::
 
-    python benches/python/crowd_study.py [--quick] [--out crowd_study.md]
+    python benches/python/crowd_study.py [--quick] [--out crowd_study.md] [--policies "ORCA, world;DWA, world"] [--predict auto]
 """
 
 from __future__ import annotations
@@ -42,11 +45,16 @@ POLICIES = {
     "pure pursuit, world": ("pure-pursuit", "world"),
 }
 
+#: Scenario fields a policy runs with besides its kind's: ORCA as the robot's policy takes the
+#: humans' current states (the paper's ORCA row), not the ORCA rollout prediction.
+FIELDS = {"orca": {"predict": "auto"}}
 
-def _episode(args: tuple[str, int, int, bool, str, str]) -> tuple[str, float, float, float]:
-    kind, seed, n, visible, planner, sensing = args
+
+def _episode(args: tuple[str, int, int, bool, str, str, str | None]) -> tuple[str, float, float, float]:
+    kind, seed, n, visible, planner, sensing, predict = args
     make = circle_crossing if kind == "circle" else square_crossing
-    sc = make(seed, n_humans=n, sees_robot=visible, sensing=sensing)
+    fields = FIELDS.get(planner, {}) if predict is None else {"predict": predict}
+    sc = make(seed, n_humans=n, sees_robot=visible, sensing=sensing, **fields)
     p = crowd_planner() if planner == "crowd" else planner
     r = aahp.simulate(sc, p)
     return r.outcome, r.time, r.discomfort, r.min_separation
@@ -75,7 +83,11 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="20 episodes per cell (a smoke run)")
     ap.add_argument("--out", default=None, help="also write the tables to this Markdown file")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--predict", default=None, choices=("auto", "orca"),
+                    help="run every policy with this prediction (auto: the constant-velocity one of before the ORCA rollout)")
+    ap.add_argument("--policies", default=None, help="only these policies (names of the tables, separated by ;)")
     args = ap.parse_args()
+    only = None if args.policies is None else {p.strip() for p in args.policies.split(";")}
     target = range(10000, 10020) if args.quick else TARGET
     secondary = range(10000, 10020) if args.quick else SECONDARY
     lines: list[str] = []
@@ -91,7 +103,9 @@ def main() -> None:
         emit(HEADER)
         policies = {**POLICIES, "AAHP default weights, world": ("aahp", "world")}
         for name, (planner, sensing) in policies.items():
-            res = list(ex.map(_episode, [("circle", s, 5, False, planner, sensing) for s in target], chunksize=8))
+            if only is not None and name not in only:
+                continue
+            res = list(ex.map(_episode, [("circle", s, 5, False, planner, sensing, args.predict) for s in target], chunksize=8))
             emit(f"| {name} | {len(res)} | {_cells(res)} |")
         for kind in ("circle", "square"):
             for visible in (False, True):
@@ -103,7 +117,9 @@ def main() -> None:
                          f"(held-out seeds {secondary.start}-{secondary.stop - 1})\n")
                     emit(HEADER)
                     for name, (planner, sensing) in POLICIES.items():
-                        res = list(ex.map(_episode, [(kind, s, n, visible, planner, sensing) for s in secondary], chunksize=8))
+                        if only is not None and name not in only:
+                            continue
+                        res = list(ex.map(_episode, [(kind, s, n, visible, planner, sensing, args.predict) for s in secondary], chunksize=8))
                         emit(f"| {name} | {len(res)} | {_cells(res)} |")
     emit(f"\n({time.time() - t0:.0f} s wall clock, {args.workers} worker processes)")
     if args.out:
