@@ -86,6 +86,7 @@ def main() -> None:
     ap.add_argument("--predict", default=None, choices=("auto", "orca"),
                     help="run every policy with this prediction (auto: the constant-velocity one of before the ORCA rollout)")
     ap.add_argument("--policies", default=None, help="only these policies (names of the tables, separated by ;)")
+    ap.add_argument("--target-only", action="store_true", help="the target cell alone")
     args = ap.parse_args()
     only = None if args.policies is None else {p.strip() for p in args.policies.split(";")}
     target = range(10000, 10020) if args.quick else TARGET
@@ -107,7 +108,7 @@ def main() -> None:
                 continue
             res = list(ex.map(_episode, [("circle", s, 5, False, planner, sensing, args.predict) for s in target], chunksize=8))
             emit(f"| {name} | {len(res)} | {_cells(res)} |")
-        for kind in ("circle", "square"):
+        for kind in () if args.target_only else ("circle", "square"):
             for visible in (False, True):
                 for n in (5, 10, 20):
                     if (kind, visible, n) == ("circle", False, 5):
