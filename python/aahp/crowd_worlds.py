@@ -15,7 +15,9 @@ The robot's scenario fields follow the benchmark (``docs/crowds.md`` lists them)
 counts the goal reached within the robot's radius; here the robot then drives onto it), a 6 m,
 360-ray lidar (``sensor_range``; the benchmark's robot knows every human exactly, which is
 ``sensing="world"``, the default), 145 candidates all round (``fov`` 2 pi), predicted human
-discs growing at 0.2 m/s (``track_growth``; chosen on development seeds 0-99), the humans blind
+discs growing at 0.2 m/s (``track_growth``; chosen on development seeds 0-99), with world
+sensing each human predicted by ORCA run forward on the observed crowd as well (``predict="orca"``,
+chosen on development seeds 0-999; ``docs/crowds.md``, "Predicting people"), the humans blind
 to the robot (``sees_robot=False``, the benchmark's "invisible" setting) unless asked. The map is a 30 m x 30 m open square about the origin (the
 benchmark has no walls; its border is beyond ORCA's 5 s obstacle horizon at 1 m/s from every
 start and goal).
