@@ -15,7 +15,9 @@ The robot's scenario fields follow the benchmark (``docs/crowds.md`` lists them)
 counts the goal reached within the robot's radius; here the robot then drives onto it), a 6 m,
 360-ray lidar (``sensor_range``; the benchmark's robot knows every human exactly, which is
 ``sensing="world"``, the default), 145 candidates all round (``fov`` 2 pi), predicted human
-discs growing at 0.2 m/s (``track_growth``; chosen on development seeds 0-99), the humans blind
+discs growing at 0.2 m/s (``track_growth``; chosen on development seeds 0-99), with world
+sensing each human predicted by ORCA run forward on the observed crowd as well (``predict="orca"``,
+chosen on development seeds 0-999; ``docs/crowds.md``, "Predicting people"), the humans blind
 to the robot (``sees_robot=False``, the benchmark's "invisible" setting) unless asked. The map is a 30 m x 30 m open square about the origin (the
 benchmark has no walls; its border is beyond ORCA's 5 s obstacle horizon at 1 m/s from every
 start and goal).
@@ -86,12 +88,14 @@ def _benchmark_scenario(kind: str, seed: int, humans: list[tuple[float, float, f
     world = World(size=(2 * HALF_MAP, 2 * HALF_MAP), origin=(-HALF_MAP, -HALF_MAP))
     seen = "visible" if sees_robot else "invisible"
     kw: dict[str, Any] = dict(
-        # The robot's settings for crowds, chosen on development seeds 0-99 (docs/crowds.md):
-        # candidates all round (it may step aside or back), and predicted human discs growing
-        # at 0.2 m/s (a human's velocity changes as it gives way to others).
+        # The robot's settings for crowds, chosen on development seeds (docs/crowds.md):
+        # candidates all round (it may step aside or back), predicted human discs growing at
+        # 0.2 m/s (a human's velocity changes as it gives way to others), and with world sensing
+        # the humans predicted by ORCA run forward on the observed crowd as well (predict="orca").
         fov=2 * math.pi,
         n_candidates=145,
         track_growth=0.2,
+        predict="orca",
         robot_speed=ROBOT_SPEED,
         time_limit=TIME_LIMIT,
         goal_tolerance=ROBOT_RADIUS,

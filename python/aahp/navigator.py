@@ -277,8 +277,8 @@ class Navigator:
 
     def imaged(self, discs: np.ndarray | None) -> np.ndarray | None:
         """Moving discs plus their mirror images in the mapped walls their course meets
-        (``predict="auto"``)."""
-        if discs is None or not len(discs) or self.scenario.predict != "auto":
+        (``predict="auto"`` or ``"orca"``)."""
+        if discs is None or not len(discs) or self.scenario.predict not in ("auto", "orca"):
             return discs
         return wall_images(self.scenario.world, discs, self.horizon)
 
@@ -402,14 +402,14 @@ def _senses(sc: Scenario, follows: bool, horizon: float, params: dict[str, float
     ``params`` overrides the tracker's by name."""
     fov, rays = float(sc.lidar[0]), int(sc.lidar[1])
     tracker = None
-    if sc.predict in ("auto", "linear"):
+    if sc.predict in ("auto", "linear", "orca"):
         g = sc.track_growth
         tracker = {"tolerance": scan_tolerance(sc), "growth": math.nan if g is None else float(g)}
         for k, v in (params or {}).items():
             if isinstance(v, bool) or not isinstance(v, (int, float)):
                 raise _aahp.InvalidValueError(f"tracker parameter {k!r}: expected a number, got {v!r}")
             tracker[str(k)] = float(v)
-    images = float(horizon) if sc.predict == "auto" else None
+    images = float(horizon) if sc.predict in ("auto", "orca") else None
     replan = grid = None
     if sc.replan == "blocked" and follows:
         res, margin = sc.astar_grid
