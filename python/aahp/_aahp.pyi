@@ -338,6 +338,7 @@ class CrowdPredictor:
         current velocity) of ``humans`` ``(k, 9)``: x, y, vx, vy, radius, goal x, goal y, speed,
         standing."""
 
+@final
 class OrcaRobot:
     """ORCA as the robot's policy (``aahp-core``'s ``crowd::orca_velocity``)."""
 

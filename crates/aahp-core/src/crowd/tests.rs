@@ -344,19 +344,8 @@ fn orca_robot_among_blind_humans_meets_them() {
             gap = gap.min((p[0] - q[0]).hypot(p[1] - q[1]) - 0.6);
         }
     }
-    assert!(gap.is_finite());
-}
-
-#[test]
-fn zz_debug_circle() {
-    let agents = circle(5, Policy::Orca);
-    let mut crowd = Crowd::new(&open(12.0), &agents, CrowdConfig::default()).unwrap();
-    for k in 0..200 {
-        crowd.step(0.25, None).unwrap();
-        if k % 20 == 0 {
-            eprintln!("{k} {:?}", crowd.positions());
-        }
-    }
+    // It comes into contact (the discs overlap) with a human who does not see it.
+    assert!(gap < 0.0, "smallest gap {gap}");
 }
 
 // ---- the ORCA rollout prediction (forecast.rs) ----------------------------------------------
