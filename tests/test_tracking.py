@@ -219,3 +219,34 @@ def test_bad_scans_are_errors_of_the_binding_not_crashes() -> None:
         rp.observe((2.0, 10.0, 0.0), np.full(10, 3.0), sc.lidar[0], 0.0)
     with pytest.raises(_aahp.InvalidValueError):
         rp.blocked(np.array([[0.0, 0.0], [np.nan, 1.0]]), (0.0, 0.0), np.ones((1, 4)))
+
+
+def test_the_replan_world_marks_the_remembered_cells_in_a_grid_map() -> None:
+    # A grid map (0.05 m cells) and the memory's 0.1 m cells: each remembered cell marks the grid
+    # cell of its centre, found with Python's floor division (`//`), as the front did.
+    occ = np.zeros((80, 120), dtype=bool)
+    occ[:, 0] = True
+    w = aahp.World.from_grid(occ, resolution=0.05, origin=(-1.0, -0.5))
+    sc = aahp.Scenario(w, (0.0, 1.5, 0.0), (4.5, 1.5), robot_radius=0.2, sensor_range=3.0, step_length=0.3,
+                       sensing="scan", replan="blocked")
+    from aahp.replan import Replanner, grid_arg
+
+    rp = Replanner(sc)
+    truth = aahp.World(size=(6.0, 4.0), origin=(-1.0, -0.5), obstacles=[aahp.Rect(1.5, 1.0, 1.9, 2.0)])
+    pose = (0.0, 1.5, 0.0)
+    ranges = truth.scan(pose, sc.lidar[0], sc.lidar[1], sc.sensor_range)
+    rp.observe(pose, ranges, sc.lidar[0], 0.0)
+    cells = rp.cells
+    assert cells
+    world = rp._core.world_with_cells(grid_arg(w))
+    res, (ox, oy) = rp.res, rp.origin
+    for i, j in cells:
+        cx, cy = ox + (i + 0.5) * res, oy + (j + 0.5) * res
+        col, row = int((cx + 1.0) // 0.05), int((cy + 0.5) // 0.05)
+        centre = (-1.0 + (col + 0.5) * 0.05, -0.5 + (row + 0.5) * 0.05)
+        assert float(world.clearance(np.array([centre]))[0]) == 0.0
+    # A map of shapes gets the cells as squares.
+    sc2 = dataclasses.replace(sc, world=aahp.World(size=(6.0, 4.0), origin=(-1.0, -0.5)))
+    rp2 = Replanner(sc2)
+    rp2.observe(pose, ranges, sc.lidar[0], 0.0)
+    assert len(rp2._world().obstacles) == len(rp2.cells)

@@ -441,6 +441,10 @@ class Memory:
         """The remembered cells ``(k, 2)`` of ``(i, j)``, sorted."""
     def restart_path(self) -> None:
         """Start the path progress again (after a replan)."""
+    def world_with_cells(
+        self, grid: tuple[npt.NDArray[np.bool_], float, tuple[float, float]] | None = None
+    ) -> WorldCore:
+        """The map plus the remembered cells (marked in ``grid`` for a grid map)."""
 
 def wall_images(
     world: WorldCore, movers: npt.NDArray[np.float64], horizon: float, min_cos: float = 0.2

@@ -33,6 +33,7 @@ import numpy as np
 
 from aahp import _aahp
 from aahp.planners import APF, Planner, planner_from_name
+from aahp.replan import grid_arg
 from aahp.scenario import MOTION, Scenario
 from aahp.tracking import scan_tolerance, wall_images
 
@@ -417,10 +418,7 @@ def _senses(sc: Scenario, follows: bool, horizon: float, params: dict[str, float
         ox, oy = sc.world.origin
         replan = (float(res), (float(ox), float(oy)), max(0.75 * res, 1e-6), 2.0 * r, r + margin,
                   float(sc.sensor_range), REPLAN_MEMORY, REPLAN_INTERVAL, float(margin), bool(sc.astar_shortcut), r)
-        g_ = sc.world.grid
-        if g_ is not None:
-            grid = (np.ascontiguousarray(g_.occupied, dtype=np.bool_), float(g_.resolution),
-                    (float(g_.origin[0]), float(g_.origin[1])))
+        grid = grid_arg(sc.world)
     return (tracker, images, replan, float(sc.sensor_range), fov, rays, grid)
 
 

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from aahp import _aahp
-from aahp.world import Rect, World
+from aahp.world import World
 
 
 class Replanner:
@@ -100,24 +100,18 @@ class Replanner:
         return np.asarray(ref[2])
 
     def _world(self) -> World:
-        sc = self.scenario
-        w = sc.world
-        ox, oy = self.origin
-        r = self.res
-        cells = self.cells
-        if w.grid is not None:
-            g = w.grid
-            occ = np.array(g.occupied, copy=True)
-            gr = float(g.resolution)
-            gx, gy = g.origin
-            for i, j in cells:
-                cx, cy = ox + (i + 0.5) * r, oy + (j + 0.5) * r
-                c, rr = int((cx - gx) // gr), int((cy - gy) // gr)
-                if 0 <= rr < occ.shape[0] and 0 <= c < occ.shape[1]:
-                    occ[rr, c] = True
-            return World.from_grid(occ, resolution=gr, origin=(gx, gy))
-        extra = [Rect(ox + i * r, oy + j * r, ox + (i + 1) * r, oy + (j + 1) * r) for i, j in cells]
-        return World(size=w.size, origin=w.origin, obstacles=[*w.obstacles, *extra])
+        """The map plus the sensed cells (the core's ``Memory::world_with_cells``)."""
+        return World._wrap(self._core.world_with_cells(grid_arg(self.scenario.world)), None)
 
 
-__all__ = ["Replanner"]
+def grid_arg(world: World) -> tuple[np.ndarray, float, tuple[float, float]] | None:
+    """``world``'s occupancy grid as the core takes it, ``(occupied, resolution, origin)``, or
+    None for a map of shapes."""
+    g = world.grid
+    if g is None:
+        return None
+    return (np.ascontiguousarray(g.occupied, dtype=np.bool_), float(g.resolution),
+            (float(g.origin[0]), float(g.origin[1])))
+
+
+__all__ = ["Replanner", "grid_arg"]

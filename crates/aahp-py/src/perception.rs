@@ -253,6 +253,38 @@ impl PyMemory {
     fn restart_path(&mut self) {
         self.inner.restart_path();
     }
+
+    /// The map plus the remembered cells (`Memory::world_with_cells`): marked in `grid`
+    /// (occupied, resolution, origin) for a grid map, else added as squares.
+    #[pyo3(signature = (grid=None))]
+    fn world_with_cells(
+        &self,
+        py: Python<'_>,
+        grid: Option<(PyReadonlyArray2<'_, bool>, f64, (f64, f64))>,
+    ) -> PyResult<PyWorld> {
+        let grid = match grid {
+            Some((occ, res, origin)) => {
+                let a = occ.as_array();
+                let (rows, cols) = a.dim();
+                Some(
+                    aahp_core::grid::Grid::new(
+                        rows,
+                        cols,
+                        a.iter().copied().collect(),
+                        res,
+                        [origin.0, origin.1],
+                    )
+                    .py()?,
+                )
+            }
+            None => None,
+        };
+        let map = self.world.get().world();
+        let w = py
+            .detach(|| self.inner.world_with_cells(map, grid.as_ref()))
+            .py()?;
+        Ok(PyWorld::from_core(w))
+    }
 }
 
 /// The discs `(k, 5|6)` plus their mirror images in the mapped walls their courses meet within

@@ -23,6 +23,11 @@ impl PyWorld {
     pub fn world(&self) -> &World {
         &self.inner
     }
+
+    /// Wrap a core world.
+    pub fn from_core(inner: World) -> Self {
+        Self { inner }
+    }
 }
 
 /// One obstacle from its kind and flat numbers (`circle`: cx, cy, r; `rect`: x0, y0, x1, y1;

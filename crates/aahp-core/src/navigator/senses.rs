@@ -21,7 +21,7 @@ use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::perception::{wall_images, Lidar, Memory, MemoryConfig, Perception, TrackerConfig};
 use crate::planner::{plan_reference_path, LaserScan, MovingDisc, ReferenceConfig};
-use crate::world::{Obstacle, Pose2, World};
+use crate::world::{Pose2, World};
 
 /// Incidence cosine below which a course grazing a wall gets no mirror image.
 pub const IMAGE_MIN_COS: f64 = 0.2;
@@ -187,7 +187,7 @@ impl Senses {
             {
                 self.last_replan = Some(tick);
                 mem.forget(t);
-                let world = replan_world(map, rc, mem)?;
+                let world = mem.world_with_cells(map, rc.grid.as_ref())?;
                 if let Some(r) =
                     plan_reference_path(&world, pos, goal, rc.robot_radius, &rc.reference)?
                 {
@@ -279,73 +279,4 @@ pub fn centred(pose: Pose2, scan: &LaserScan<'_>, out: &mut Vec<f64>) -> Result<
     }
     let turned = Pose2::new(pose.x, pose.y, pose.theta + first + 0.5 * fov);
     Ok((turned, first, fov))
-}
-
-/// Python's float floor division `a // b` (CPython's `float_floor_div`), so that the cells marked
-/// in a grid map are the ones the Python front marked.
-fn py_floordiv(a: f64, b: f64) -> f64 {
-    let m = a % b;
-    let mut div = (a - m) / b;
-    if m != 0.0 && (b < 0.0) != (m < 0.0) {
-        div -= 1.0;
-    }
-    if div != 0.0 {
-        let f = div.floor();
-        if div - f > 0.5 {
-            f + 1.0
-        } else {
-            f
-        }
-    } else {
-        (0.0f64).copysign(a / b)
-    }
-}
-
-/// The map plus the remembered cells: marked in the map's grid, or added as squares.
-fn replan_world(map: &World, rc: &ReplanConfig, mem: &Memory) -> Result<World> {
-    let c = mem.config();
-    let (res, [ox, oy]) = (c.resolution, c.origin);
-    let cells = mem.cells();
-    match &rc.grid {
-        Some(g) => {
-            let mut occ = g.cells().to_vec();
-            let (gr, [gx, gy]) = (g.resolution(), g.origin());
-            let (rows, cols) = (g.rows() as f64, g.cols() as f64);
-            for (i, j) in cells {
-                let cx = ox + (i as f64 + 0.5) * res;
-                let cy = oy + (j as f64 + 0.5) * res;
-                let (col, row) = (py_floordiv(cx - gx, gr), py_floordiv(cy - gy, gr));
-                if (0.0..rows).contains(&row) && (0.0..cols).contains(&col) {
-                    occ[row as usize * g.cols() + col as usize] = true;
-                }
-            }
-            World::from_grid(&Grid::new(g.rows(), g.cols(), occ, gr, [gx, gy])?)
-        }
-        None => {
-            let mut obstacles = map.obstacles().to_vec();
-            obstacles.extend(cells.into_iter().map(|(i, j)| Obstacle::Rect {
-                min: [ox + i as f64 * res, oy + j as f64 * res],
-                max: [ox + (i + 1) as f64 * res, oy + (j + 1) as f64 * res],
-            }));
-            World::with_origin(map.origin(), map.size(), &obstacles)
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::py_floordiv;
-
-    #[test]
-    fn floor_division_is_pythons() {
-        // Python: 1.0 // 0.1 == 9.0 (floor(1.0 / 0.1) is 10), 0.3 // 0.1 == 2.0,
-        // -1.0 // 0.3 == -4.0, 0.0 // 0.5 == 0.0, -0.0 // 0.5 == -0.0, 7.5 // 2.5 == 3.0.
-        assert_eq!(py_floordiv(1.0, 0.1), 9.0);
-        assert_eq!(py_floordiv(0.3, 0.1), 2.0);
-        assert_eq!(py_floordiv(-1.0, 0.3), -4.0);
-        assert_eq!(py_floordiv(0.0, 0.5), 0.0);
-        assert!(py_floordiv(-0.0, 0.5).is_sign_negative());
-        assert_eq!(py_floordiv(7.5, 2.5), 3.0);
-        assert_eq!(py_floordiv(2.05, 0.05), 40.0);
-    }
 }

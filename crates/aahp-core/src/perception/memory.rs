@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use super::lidar::{check_time, unexplained_hits, Lidar};
 use crate::error::{Error, Result};
 use crate::world::check_pose;
-use crate::world::{Pose2, World};
+use crate::world::{Obstacle, Pose2, World};
 
 /// The memory's parameters (the simulator derives them from the scenario's A* grid).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -185,6 +185,49 @@ impl Memory {
         self.cells.keys().copied().collect()
     }
 
+    /// The map plus the remembered cells, the world A* re-plans on: the cells marked in the map's
+    /// occupancy grid `grid` (a grid map; the cell of each remembered cell's centre, found with
+    /// Python's float floor division so that they are the cells the Python front marked), or
+    /// added to `map`'s obstacles as squares (a map of shapes, `grid` `None`).
+    ///
+    /// # Errors
+    /// As [`World::from_grid`] and [`World::with_origin`].
+    pub fn world_with_cells(&self, map: &World, grid: Option<&crate::grid::Grid>) -> Result<World> {
+        let c = &self.config;
+        let (res, [ox, oy]) = (c.resolution, c.origin);
+        let cells = self.cells();
+        match grid {
+            Some(g) => {
+                let mut occ = g.cells().to_vec();
+                let (gr, [gx, gy]) = (g.resolution(), g.origin());
+                let (rows, cols) = (g.rows() as f64, g.cols() as f64);
+                for (i, j) in cells {
+                    let cx = ox + (i as f64 + 0.5) * res;
+                    let cy = oy + (j as f64 + 0.5) * res;
+                    let (col, row) = (py_floordiv(cx - gx, gr), py_floordiv(cy - gy, gr));
+                    if (0.0..rows).contains(&row) && (0.0..cols).contains(&col) {
+                        occ[row as usize * g.cols() + col as usize] = true;
+                    }
+                }
+                World::from_grid(&crate::grid::Grid::new(
+                    g.rows(),
+                    g.cols(),
+                    occ,
+                    gr,
+                    [gx, gy],
+                )?)
+            }
+            None => {
+                let mut obstacles = map.obstacles().to_vec();
+                obstacles.extend(cells.into_iter().map(|(i, j)| Obstacle::Rect {
+                    min: [ox + i as f64 * res, oy + j as f64 * res],
+                    max: [ox + (i + 1) as f64 * res, oy + (j + 1) as f64 * res],
+                }));
+                World::with_origin(map.origin(), map.size(), &obstacles)
+            }
+        }
+    }
+
     /// Start the path progress again (a new reference path).
     pub fn restart_path(&mut self) {
         self.seg = 0;
@@ -311,6 +354,26 @@ pub(crate) fn any_near(pts: &[[f64; 2]], chords: &[[f64; 4]], reach: f64) -> boo
     false
 }
 
+/// Python's float floor division `a // b` (CPython's `float_floor_div`), so that the cells marked
+/// in a grid map are the ones the Python front marked.
+fn py_floordiv(a: f64, b: f64) -> f64 {
+    let m = a % b;
+    let mut div = (a - m) / b;
+    if m != 0.0 && (b < 0.0) != (m < 0.0) {
+        div -= 1.0;
+    }
+    if div != 0.0 {
+        let f = div.floor();
+        if div - f > 0.5 {
+            f + 1.0
+        } else {
+            f
+        }
+    } else {
+        (0.0f64).copysign(a / b)
+    }
+}
+
 /// Whether `p` lies within `reach` of the segment `a b`.
 fn near(a: [f64; 2], b: [f64; 2], p: [f64; 2], reach: f64) -> bool {
     let q = project(a, b, p);
@@ -324,4 +387,22 @@ fn project(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> [f64; 2] {
     let l2 = (ab[0] * ab[0] + ab[1] * ab[1]).max(1e-18);
     let u = (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / l2).clamp(0.0, 1.0);
     [a[0] + u * ab[0], a[1] + u * ab[1]]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::py_floordiv;
+
+    #[test]
+    fn floor_division_is_pythons() {
+        // Python: 1.0 // 0.1 == 9.0 (floor(1.0 / 0.1) is 10), 0.3 // 0.1 == 2.0,
+        // -1.0 // 0.3 == -4.0, 0.0 // 0.5 == 0.0, -0.0 // 0.5 == -0.0, 7.5 // 2.5 == 3.0.
+        assert_eq!(py_floordiv(1.0, 0.1), 9.0);
+        assert_eq!(py_floordiv(0.3, 0.1), 2.0);
+        assert_eq!(py_floordiv(-1.0, 0.3), -4.0);
+        assert_eq!(py_floordiv(0.0, 0.5), 0.0);
+        assert!(py_floordiv(-0.0, 0.5).is_sign_negative());
+        assert_eq!(py_floordiv(7.5, 2.5), 3.0);
+        assert_eq!(py_floordiv(2.05, 0.05), 40.0);
+    }
 }
