@@ -441,6 +441,18 @@ class Memory:
         """The remembered cells ``(k, 2)`` of ``(i, j)``, sorted."""
     def restart_path(self) -> None:
         """Start the path progress again (after a replan)."""
+    def replan(
+        self,
+        t: float,
+        pos: tuple[float, float],
+        goal: tuple[float, float],
+        radius: float,
+        resolution: float,
+        margin: float,
+        shortcut: bool,
+        grid: tuple[npt.NDArray[np.bool_], float, tuple[float, float]] | None = None,
+    ) -> npt.NDArray[np.float64] | None:
+        """Re-plan on the map plus the remembered cells: the path (M, 2), or None."""
     def world_with_cells(
         self, grid: tuple[npt.NDArray[np.bool_], float, tuple[float, float]] | None = None
     ) -> WorldCore:

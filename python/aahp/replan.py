@@ -87,17 +87,13 @@ class Replanner:
         if step - self.last < self.min_interval:
             return None
         self.last = step
-        self._core.forget(float(t))
         sc = self.scenario
-        world = self._world()
-        ref = _aahp.plan_reference_path(
-            world._core, pos, sc.goal, sc.robot_radius, self.res, sc.astar_grid[1], sc.astar_shortcut
-        )
+        ref = self._core.replan(float(t), (float(pos[0]), float(pos[1])), sc.goal, float(sc.robot_radius), float(self.res),
+                                float(sc.astar_grid[1]), bool(sc.astar_shortcut), grid_arg(sc.world))
         if ref is None:
             return None
         self.replans += 1
-        self._core.restart_path()
-        return np.asarray(ref[2])
+        return np.asarray(ref)
 
     def _world(self) -> World:
         """The map plus the sensed cells (the core's ``Memory::world_with_cells``)."""

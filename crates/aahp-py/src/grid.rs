@@ -38,6 +38,28 @@ fn astar_py<'py>(
     }))
 }
 
+/// A core grid from an occupancy array `(rows, cols)` (row 0 at the bottom), its cell size and
+/// origin (the conversion every binding that takes a map's grid shares).
+pub(crate) fn from_array(
+    occupied: &PyReadonlyArray2<'_, bool>,
+    resolution: f64,
+    origin: [f64; 2],
+) -> Result<grid::Grid, aahp_core::Error> {
+    let a = occupied.as_array();
+    let (rows, cols) = a.dim();
+    grid::Grid::new(rows, cols, a.iter().copied().collect(), resolution, origin)
+}
+
+/// The `(occupied, resolution, origin)` triple the Python front passes for a grid map, `None`
+/// for a map of shapes.
+pub(crate) type GridArg<'py> = Option<(PyReadonlyArray2<'py, bool>, f64, (f64, f64))>;
+
+/// The core grid of a [`GridArg`].
+pub(crate) fn from_arg(arg: GridArg<'_>) -> PyResult<Option<grid::Grid>> {
+    arg.map(|(occ, res, o)| from_array(&occ, res, [o.0, o.1]).py())
+        .transpose()
+}
+
 /// Raise `GridError` for an empty shape, `TooLargeError` above the cell limit.
 #[pyfunction]
 #[pyo3(name = "check_grid_shape")]

@@ -3,7 +3,6 @@
 use aahp_core::motion::Twist;
 use std::collections::HashMap;
 
-use aahp_core::grid::Grid;
 use aahp_core::navigator::{Command, Kinematics, NavConfig, Navigator, ReplanConfig, SensesConfig};
 use aahp_core::perception::{MemoryConfig, TrackerConfig};
 use aahp_core::planner::{LaserScan, MovingDisc, ReferenceConfig};
@@ -120,7 +119,7 @@ impl PyNavigator {
         range_max: f64,
         fov: f64,
         n_rays: usize,
-        grid: Option<(PyReadonlyArray2<'_, bool>, f64, (f64, f64))>,
+        grid: crate::grid::GridArg<'_>,
     ) -> PyResult<()> {
         let tracker = match tracker {
             Some(params) => {
@@ -134,23 +133,7 @@ impl PyNavigator {
             }
             None => None,
         };
-        let grid = match grid {
-            Some((occ, res, origin)) => {
-                let a = occ.as_array();
-                let (rows, cols) = a.dim();
-                Some(
-                    Grid::new(
-                        rows,
-                        cols,
-                        a.iter().copied().collect(),
-                        res,
-                        [origin.0, origin.1],
-                    )
-                    .py()?,
-                )
-            }
-            None => None,
-        };
+        let grid = crate::grid::from_arg(grid)?;
         let replan = replan.map(
             |(
                 resolution,

@@ -254,31 +254,53 @@ impl PyMemory {
         self.inner.restart_path();
     }
 
+    /// Re-plan at `t` from `pos` to `goal` on the map plus the remembered cells
+    /// (`Memory::replan`): the path `(M, 2)`, or None when the goal is unreachable there.
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (t, pos, goal, radius, resolution, margin, shortcut, grid=None))]
+    fn replan<'py>(
+        &mut self,
+        py: Python<'py>,
+        t: f64,
+        pos: (f64, f64),
+        goal: (f64, f64),
+        radius: f64,
+        resolution: f64,
+        margin: f64,
+        shortcut: bool,
+        grid: crate::grid::GridArg<'_>,
+    ) -> PyResult<Option<Bound<'py, PyArray2<f64>>>> {
+        let grid = crate::grid::from_arg(grid)?;
+        let reference = aahp_core::planner::ReferenceConfig {
+            resolution,
+            margin,
+            shortcut,
+        };
+        let map = self.world.get().world();
+        let path = self
+            .inner
+            .replan(
+                map,
+                grid.as_ref(),
+                t,
+                [pos.0, pos.1],
+                [goal.0, goal.1],
+                radius,
+                &reference,
+            )
+            .py()?;
+        Ok(path.map(|p| Array2::from_shape_fn((p.len(), 2), |(i, j)| p[i][j]).into_pyarray(py)))
+    }
+
     /// The map plus the remembered cells (`Memory::world_with_cells`): marked in `grid`
     /// (occupied, resolution, origin) for a grid map, else added as squares.
     #[pyo3(signature = (grid=None))]
     fn world_with_cells(
         &self,
         py: Python<'_>,
-        grid: Option<(PyReadonlyArray2<'_, bool>, f64, (f64, f64))>,
+        grid: crate::grid::GridArg<'_>,
     ) -> PyResult<PyWorld> {
-        let grid = match grid {
-            Some((occ, res, origin)) => {
-                let a = occ.as_array();
-                let (rows, cols) = a.dim();
-                Some(
-                    aahp_core::grid::Grid::new(
-                        rows,
-                        cols,
-                        a.iter().copied().collect(),
-                        res,
-                        [origin.0, origin.1],
-                    )
-                    .py()?,
-                )
-            }
-            None => None,
-        };
+        let grid = crate::grid::from_arg(grid)?;
         let map = self.world.get().world();
         let w = py
             .detach(|| self.inner.world_with_cells(map, grid.as_ref()))

@@ -3,7 +3,6 @@
 //! Other binding modules that need a world take `&Bound<'_, PyWorld>` (or `PyRef`) and use
 //! [`PyWorld::world`]. Batched queries copy their input, then release the GIL.
 
-use aahp_core::grid::Grid;
 use aahp_core::world::{self, Obstacle, Pose2, World};
 use aahp_core::Error;
 use numpy::ndarray::Array2;
@@ -111,15 +110,8 @@ impl PyWorld {
         resolution: f64,
         origin: [f64; 2],
     ) -> PyResult<Self> {
-        let a = occupied.as_array();
-        let (rows, cols) = a.dim();
-        let cells: Vec<bool> = a.iter().copied().collect();
-        let inner = py
-            .detach(|| {
-                let grid = Grid::new(rows, cols, cells, resolution, origin)?;
-                World::from_grid(&grid)
-            })
-            .py()?;
+        let grid = crate::grid::from_array(&occupied, resolution, origin).py()?;
+        let inner = py.detach(|| World::from_grid(&grid)).py()?;
         Ok(Self { inner })
     }
 

@@ -20,7 +20,7 @@
 use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::perception::{wall_images, Lidar, Memory, MemoryConfig, Perception, TrackerConfig};
-use crate::planner::{plan_reference_path, LaserScan, MovingDisc, ReferenceConfig};
+use crate::planner::{LaserScan, MovingDisc, ReferenceConfig};
 use crate::world::{Pose2, World};
 
 /// Incidence cosine below which a course grazing a wall gets no mirror image.
@@ -186,14 +186,17 @@ impl Senses {
                     .is_none_or(|last| tick.saturating_sub(last) >= rc.min_interval)
             {
                 self.last_replan = Some(tick);
-                mem.forget(t);
-                let world = mem.world_with_cells(map, rc.grid.as_ref())?;
-                if let Some(r) =
-                    plan_reference_path(&world, pos, goal, rc.robot_radius, &rc.reference)?
-                {
+                new_path = mem.replan(
+                    map,
+                    rc.grid.as_ref(),
+                    t,
+                    pos,
+                    goal,
+                    rc.robot_radius,
+                    &rc.reference,
+                )?;
+                if new_path.is_some() {
                     self.replans += 1;
-                    mem.restart_path();
-                    new_path = Some(r.path);
                 }
             }
         }

@@ -228,6 +228,33 @@ impl Memory {
         }
     }
 
+    /// Re-plan at time `t` from `pos` to `goal`: the cells not seen for `memory` s are
+    /// forgotten, A* plans for a robot of `radius` on [`Memory::world_with_cells`], and on a path
+    /// the progress along the path starts again. Returns the path the planners follow, or `None`
+    /// when the goal is unreachable there.
+    ///
+    /// # Errors
+    /// As [`Memory::world_with_cells`] and [`crate::planner::plan_reference_path`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn replan(
+        &mut self,
+        map: &World,
+        grid: Option<&crate::grid::Grid>,
+        t: f64,
+        pos: [f64; 2],
+        goal: [f64; 2],
+        radius: f64,
+        reference: &crate::planner::ReferenceConfig,
+    ) -> Result<Option<Vec<[f64; 2]>>> {
+        self.forget(t);
+        let world = self.world_with_cells(map, grid)?;
+        let found = crate::planner::plan_reference_path(&world, pos, goal, radius, reference)?;
+        if found.is_some() {
+            self.restart_path();
+        }
+        Ok(found.map(|r| r.path))
+    }
+
     /// Start the path progress again (a new reference path).
     pub fn restart_path(&mut self) {
         self.seg = 0;
