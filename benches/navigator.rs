@@ -88,6 +88,7 @@ fn config() -> NavConfig {
             track: TrackConfig::default(),
             redecide: 0.25,
             tracking_margin: 0.025,
+            walking_speed: aahp_core::navigator::WALKING_SPEED,
         },
         goal_tolerance: 0.5,
         arrive: 0.06,

@@ -82,10 +82,15 @@ class LaserScan:
             raise _aahp.InvalidValueError(f"LaserScan.ranges: expected numbers, got {self.ranges!r}") from None
         if r.ndim != 1 or r.size == 0:
             raise _aahp.InvalidValueError(f"LaserScan.ranges: expected a non-empty 1-D array, got shape {r.shape}")
-        for name in ("angle_min", "angle_increment", "range_max", "range_min"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
-                raise _aahp.InvalidValueError(f"LaserScan.{name}: must be a finite number, got {v!r}")
+        names = ("angle_min", "angle_increment", "range_max", "range_min")
+        vals = (self.angle_min, self.angle_increment, self.range_max, self.range_min)
+        # Plain finite floats (what a driver gives) skip the per-field checks.
+        if not all(type(v) is float and math.isfinite(v) for v in vals):
+            for name, v in zip(names, vals):
+                if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not math.isfinite(v):
+                    raise _aahp.InvalidValueError(f"LaserScan.{name}: must be a finite number, got {v!r}")
+            for name, v in zip(names, vals):
+                object.__setattr__(self, name, float(v))
         if self.range_max <= 0 or not 0 <= self.range_min < self.range_max:
             raise _aahp.InvalidValueError(
                 f"LaserScan: need 0 <= range_min < range_max, got {self.range_min!r}, {self.range_max!r}"
@@ -105,13 +110,11 @@ class LaserScan:
                     f"end at {last:.6f} rad, not at angle_max {am!r}: the length disagrees with the angles"
                 )
             object.__setattr__(self, "angle_max", float(am))
-        # The convention's "no return": inf (NaN, beyond range_max or below range_min).
-        bad = ~np.isfinite(r) | (r >= self.range_max) | (r < self.range_min)
-        r[bad] = np.inf
+        # The convention's "no return": inf (NaN, beyond range_max or below range_min; a NaN
+        # compares false, so it is outside [range_min, range_max) too).
+        np.copyto(r, np.inf, where=~((r >= self.range_min) & (r < self.range_max)))
         r.setflags(write=False)
         object.__setattr__(self, "ranges", r)
-        for name in ("angle_min", "angle_increment", "range_max", "range_min"):
-            object.__setattr__(self, name, float(getattr(self, name)))
 
     @property
     def fov(self) -> float:

@@ -45,7 +45,7 @@ impl PyNavigator {
     /// time, dwell).
     #[new]
     #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (planner, goal, kinematics, speed, limits, track, redecide, tracking_margin, goal_tolerance, arrive, recovery, horizon, scan_margin))]
+    #[pyo3(signature = (planner, goal, kinematics, speed, limits, track, redecide, tracking_margin, goal_tolerance, arrive, recovery, horizon, scan_margin, walking_speed=None))]
     fn new(
         planner: PyRef<'_, PyPlanner>,
         goal: (f64, f64),
@@ -60,6 +60,7 @@ impl PyNavigator {
         recovery: (bool, f64, usize),
         horizon: (f64, f64),
         scan_margin: f64,
+        walking_speed: Option<f64>,
     ) -> PyResult<Self> {
         let kinematics = match kinematics {
             "jump" => Kinematics::Jump { speed },
@@ -68,6 +69,7 @@ impl PyNavigator {
                 track: crate::motion::track_config(track),
                 redecide,
                 tracking_margin,
+                walking_speed: walking_speed.unwrap_or(aahp_core::navigator::WALKING_SPEED),
             },
             other => {
                 return Err(UnknownMethodError::new_err(format!(

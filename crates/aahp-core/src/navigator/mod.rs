@@ -51,8 +51,21 @@ pub enum Kinematics {
         /// The planner plans for a disc this much (m) larger than the robot: the arc the base
         /// drives leaves the chord the planner checked by up to `L tan(alpha / 2) / 2`.
         tracking_margin: f64,
+        /// A moving disc this fast (m/s) or faster makes the navigator decide at every scan (a
+        /// walker does not wait for the carrot); slower ones, such as the standing tracks of
+        /// poles just seen, wait for the next decision as static obstacles do. Default
+        /// [`WALKING_SPEED`] (0: every disc).
+        walking_speed: f64,
     },
 }
+
+/// Default [`Kinematics::Unicycle`] `walking_speed` (m/s): 0, every moving disc counts, a track
+/// just seen (no velocity yet) too. The tracker's `min_speed` (0.2) would let the standing tracks
+/// of unmapped poles wait for the next decision, which makes a deciding tick rarer (83 against
+/// 212 us a scan tick, median, in the pole field), but the decisions at the carrot's cadence
+/// loop more among the poles: 183 of 200 dev pole fields reached under "unicycle", against 194
+/// with decisions at every scan (`BENCHMARKS.md`, "Deciding among standing tracks").
+pub const WALKING_SPEED: f64 = 0.0;
 
 /// What the navigator does besides the planner's decision.
 #[derive(Debug, Clone, PartialEq)]
@@ -116,12 +129,14 @@ impl NavConfig {
                 track,
                 redecide,
                 tracking_margin,
+                walking_speed,
             } => {
                 limits.validate()?;
                 track.validate()?;
                 for (name, v) in [
                     ("redecide", *redecide),
                     ("tracking_margin", *tracking_margin),
+                    ("walking_speed", *walking_speed),
                 ] {
                     if !(v.is_finite() && v >= 0.0) {
                         return Err(Error::InvalidValue(format!(
@@ -537,8 +552,18 @@ impl Navigator {
                 limits,
                 track,
                 redecide,
+                walking_speed,
                 ..
-            } => self.tick_unicycle(t, pose, velocity, view, movers, &limits, &track, redecide),
+            } => self.tick_unicycle(
+                t,
+                pose,
+                velocity,
+                view,
+                movers,
+                &limits,
+                &track,
+                (redecide, walking_speed),
+            ),
         }
     }
 
@@ -772,7 +797,7 @@ impl Navigator {
         movers: &[MovingDisc],
         limits: &UnicycleLimits,
         track: &TrackConfig,
-        redecide: f64,
+        (redecide, walking_speed): (f64, f64),
     ) -> Result<Command> {
         let p = [pose.x, pose.y];
         let dg = (self.goal[0] - p[0]).hypot(self.goal[1] - p[1]);
@@ -787,10 +812,11 @@ impl Navigator {
         // DWA lives in velocity space: it chooses a new (v, w) at every scan.
         let dwa = matches!(self.planner.method(), Method::Dwa(_));
         // Among moving discs it decides at every scan: a walker does not wait for the carrot.
-        let due = dwa
-            || !movers.is_empty()
-            || near_target
-            || t - self.last_decision >= 2.0 * self.cfg.horizon[0];
+        let walking = movers
+            .iter()
+            .any(|d| d.velocity[0].hypot(d.velocity[1]) >= walking_speed);
+        let due =
+            dwa || walking || near_target || t - self.last_decision >= 2.0 * self.cfg.horizon[0];
         let fresh = !matches!(view, View::Nothing);
         let mut decided = false;
         if fresh && due {

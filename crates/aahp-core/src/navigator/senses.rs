@@ -19,7 +19,9 @@
 
 use crate::error::{Error, Result};
 use crate::grid::Grid;
-use crate::perception::{wall_images, Lidar, Memory, MemoryConfig, Perception, TrackerConfig};
+use crate::perception::{
+    wall_images, Lidar, Memory, MemoryConfig, Perception, ScanHits, TrackerConfig,
+};
 use crate::planner::{LaserScan, MovingDisc, ReferenceConfig};
 use crate::world::{Pose2, World};
 
@@ -67,6 +69,8 @@ pub struct SensesConfig {
 pub(super) struct Senses {
     cfg: SensesConfig,
     geometry: (f64, usize),
+    /// The lidar of the current geometry (the tracker's and the memory's).
+    lidar: Lidar,
     tracker: Option<Perception>,
     memory: Option<Memory>,
     /// Tick of the last re-plan attempt.
@@ -100,6 +104,7 @@ impl Senses {
         }
         let mut s = Self {
             geometry: cfg.geometry,
+            lidar: Lidar::spread(cfg.geometry.0, cfg.geometry.1, cfg.range_max),
             cfg,
             tracker: None,
             memory: None,
@@ -114,6 +119,7 @@ impl Senses {
     fn build(&mut self) -> Result<()> {
         let (fov, n) = self.geometry;
         let lidar = Lidar::spread(fov, n, self.cfg.range_max);
+        self.lidar = lidar;
         self.tracker = match &self.cfg.tracker {
             Some(c) => Some(Perception::new(*c, lidar)?),
             None => None,
@@ -174,11 +180,18 @@ impl Senses {
             )));
         }
         self.fit(fov, ranges.len())?;
+        let remembers = self.memory.is_some() && reference.is_some() && self.cfg.replan.is_some();
+        if !remembers && self.tracker.is_none() {
+            return Ok((Vec::new(), None));
+        }
+        crate::perception::check_time(t)?;
+        // The scan's hits and their map clearance, once for the memory and the tracker.
+        let hits = ScanHits::new(map, pose, &self.lidar, ranges)?;
         let mut new_path = None;
         if let (Some(mem), Some(path), Some(rc)) =
             (self.memory.as_mut(), reference, self.cfg.replan.as_ref())
         {
-            let seen = mem.observe(map, pose, ranges, t)?;
+            let seen = mem.observe_hits(&hits, t)?;
             let pos = [pose.x, pose.y];
             if mem.blocked(path, pos, &seen)?
                 && self
@@ -202,7 +215,8 @@ impl Senses {
         }
         let discs = match self.tracker.as_mut() {
             Some(tr) => {
-                let d = tr.update(map, pose, ranges, t)?;
+                tr.observe_hits(&hits, t)?;
+                let d = tr.moving_discs();
                 match self.cfg.images {
                     Some(h) if !d.is_empty() => wall_images(map, &d, h, IMAGE_MIN_COS),
                     _ => d,

@@ -50,6 +50,7 @@ fn unicycle() -> Kinematics {
         track: TrackConfig::default(),
         redecide: 0.25,
         tracking_margin: 0.03,
+        walking_speed: super::WALKING_SPEED,
     }
 }
 
@@ -258,7 +259,7 @@ fn drive_only(nav: &mut Navigator, t: f64, pose: Pose2, vel: Twist, world: &Worl
             &[],
             &l,
             &TrackConfig::default(),
-            redecide,
+            (redecide, super::WALKING_SPEED),
         )
         .unwrap()
     };
@@ -550,4 +551,52 @@ fn bad_scans_are_refused_before_perception() {
     // Still the same navigator: the next good scan is taken.
     nav.tick_scan(&map, 1.4, pose, Twist::ZERO, scan, &[])
         .unwrap();
+}
+
+/// Ticks (of 40, exact world, 20 Hz) that decide, with `disc` in view and `walking_speed`.
+fn decisions_with(disc: MovingDisc, walking_speed: f64) -> usize {
+    let world = box_world();
+    let goal = [18.0, 2.0];
+    let kin = match unicycle() {
+        Kinematics::Unicycle {
+            limits,
+            track,
+            redecide,
+            tracking_margin,
+            ..
+        } => Kinematics::Unicycle {
+            limits,
+            track,
+            redecide,
+            tracking_margin,
+            walking_speed,
+        },
+        k => k,
+    };
+    let mut nav = Navigator::new(aahp(goal), config(kin), goal).unwrap();
+    let l = UnicycleLimits::default();
+    let (mut pose, mut vel) = (Pose2::new(2.0, 2.0, 0.0), Twist::ZERO);
+    let mut decided = 0;
+    for k in 0..40 {
+        let c = nav
+            .tick(k as f64 * l.period, pose, vel, View::Exact(&world), &[disc])
+            .unwrap();
+        decided += usize::from(c.decided);
+        vel = Twist::new(c.v, c.w);
+        pose = motion::integrate(pose, vel, l.period);
+    }
+    decided
+}
+
+#[test]
+fn a_standing_disc_waits_for_the_carrot_a_walking_one_decides_at_every_tick() {
+    // Far off the robot's course (it drives along y = 2).
+    let standing = MovingDisc::new([6.0, 15.0], [0.0, 0.0], 0.3);
+    let walking = MovingDisc::new([6.0, 15.0], [0.5, 0.0], 0.3);
+    // The default: every disc counts.
+    assert_eq!(decisions_with(standing, WALKING_SPEED), 40);
+    assert_eq!(decisions_with(walking, 0.2), 40);
+    // A standing one waits for the carrot (within `redecide` of it, or two steps' time).
+    let n = decisions_with(standing, 0.2);
+    assert!((2..20).contains(&n), "{n} decisions in 40 ticks");
 }

@@ -135,28 +135,86 @@ pub fn unexplained_hits(
     ranges: &[f64],
     tolerance: f64,
 ) -> Result<(Vec<usize>, Vec<[f64; 2]>)> {
-    lidar.check(ranges)?;
-    check_pose(pose)?;
-    if !(tolerance.is_finite() && tolerance >= 0.0) {
-        return Err(Error::InvalidValue(format!(
-            "tolerance must be finite and >= 0, got {tolerance}"
-        )));
-    }
-    let limit = lidar.range_max * (1.0 - 1e-9);
-    let mut idx = Vec::new();
-    let mut pts = Vec::new();
-    for (i, &r) in ranges.iter().enumerate() {
-        if r.is_nan() || r >= limit {
-            continue;
+    ScanHits::new(map, pose, lidar, ranges)?.unexplained(tolerance)
+}
+
+/// The hits of one scan with their clearance from the map, found once per scan for the memory
+/// and the tracker, which each tell the unexplained ones by a tolerance of their own
+/// ([`ScanHits::unexplained`]; [`unexplained_hits`] is both steps).
+#[derive(Debug, Clone)]
+pub struct ScanHits {
+    lidar: Lidar,
+    pose: Pose2,
+    /// Ray index, point and map clearance of each hit, in ray order.
+    hits: Vec<(usize, [f64; 2], f64)>,
+}
+
+impl ScanHits {
+    /// The hits of `ranges` taken from `pose` with `lidar` on `map`: the ranges short of the
+    /// lidar's (`< range_max (1 - 1e-9)`), each with its point's [`World::clearance`].
+    ///
+    /// # Errors
+    /// As [`Lidar::check`], and [`Error::InvalidValue`] for a non-finite pose.
+    pub fn new(map: &World, pose: Pose2, lidar: &Lidar, ranges: &[f64]) -> Result<Self> {
+        lidar.check(ranges)?;
+        check_pose(pose)?;
+        let limit = lidar.range_max * (1.0 - 1e-9);
+        let mut hits = Vec::with_capacity(ranges.len());
+        for (i, &r) in ranges.iter().enumerate() {
+            if r.is_nan() || r >= limit {
+                continue;
+            }
+            let a = lidar.angle(pose.theta, i);
+            let p = [pose.x + r * a.cos(), pose.y + r * a.sin()];
+            hits.push((i, p, map.clearance(p)));
         }
-        let a = lidar.angle(pose.theta, i);
-        let p = [pose.x + r * a.cos(), pose.y + r * a.sin()];
-        if map.clearance(p) > tolerance {
-            idx.push(i);
-            pts.push(p);
+        Ok(Self {
+            lidar: *lidar,
+            pose,
+            hits,
+        })
+    }
+
+    /// The lidar the scan was taken with.
+    pub fn lidar(&self) -> &Lidar {
+        &self.lidar
+    }
+
+    /// The pose the scan was taken from.
+    pub fn pose(&self) -> Pose2 {
+        self.pose
+    }
+
+    /// The hits farther than `tolerance` (m, `>= 0`) from every mapped obstacle and the border:
+    /// `(ray indices, points)` in ray order.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for a negative or non-finite tolerance.
+    pub fn unexplained(&self, tolerance: f64) -> Result<(Vec<usize>, Vec<[f64; 2]>)> {
+        if !(tolerance.is_finite() && tolerance >= 0.0) {
+            return Err(Error::InvalidValue(format!(
+                "tolerance must be finite and >= 0, got {tolerance}"
+            )));
+        }
+        Ok(self
+            .hits
+            .iter()
+            .filter(|h| h.2 > tolerance)
+            .map(|&(i, p, _)| (i, p))
+            .unzip())
+    }
+
+    /// [`Error::Shape`] unless the scan was taken with `lidar`.
+    pub(crate) fn check_lidar(&self, lidar: &Lidar) -> Result<()> {
+        if self.lidar == *lidar {
+            Ok(())
+        } else {
+            Err(Error::Shape(format!(
+                "the scan's lidar {:?} is not this one's {lidar:?}",
+                self.lidar
+            )))
         }
     }
-    Ok((idx, pts))
 }
 
 /// [`Error::InvalidValue`] unless `t` is finite.

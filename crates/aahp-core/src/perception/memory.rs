@@ -1,9 +1,9 @@
 //! What the robot remembers of the obstacles its scans have shown (for re-planning), and whether
 //! the reference path ahead is blocked by what the current scan shows.
 
-use std::collections::BTreeMap;
+use rustc_hash::FxHashMap;
 
-use super::lidar::{check_time, unexplained_hits, Lidar};
+use super::lidar::{check_time, Lidar, ScanHits};
 use crate::error::{Error, Result};
 use crate::world::check_pose;
 use crate::world::{Obstacle, Pose2, World};
@@ -105,9 +105,9 @@ impl MemoryConfig {
 pub struct Memory {
     config: MemoryConfig,
     lidar: Lidar,
-    /// Cell `(i, j)` (x index, y index) -> time last seen (s). Sorted: the re-plan's world
-    /// does not depend on a hash order.
-    cells: BTreeMap<(i64, i64), f64>,
+    /// Cell `(i, j)` (x index, y index) -> time last seen (s). [`Memory::cells`] sorts them:
+    /// the re-plan's world does not depend on a hash order.
+    cells: FxHashMap<(i64, i64), f64>,
     /// The segment of the robot's last projection onto the path.
     seg: usize,
 }
@@ -123,7 +123,7 @@ impl Memory {
         Ok(Self {
             config,
             lidar,
-            cells: BTreeMap::new(),
+            cells: FxHashMap::default(),
             seg: 0,
         })
     }
@@ -148,8 +148,19 @@ impl Memory {
     ) -> Result<Vec<[f64; 4]>> {
         check_time(t)?;
         check_pose(pose)?;
+        self.observe_hits(&ScanHits::new(map, pose, &self.lidar, ranges)?, t)
+    }
+
+    /// [`Memory::observe`] of a scan's hits already found ([`ScanHits`], shared with the
+    /// tracker).
+    ///
+    /// # Errors
+    /// [`Error::Shape`] for hits of another lidar, [`Error::InvalidValue`] for a non-finite time.
+    pub fn observe_hits(&mut self, hits: &ScanHits, t: f64) -> Result<Vec<[f64; 4]>> {
+        check_time(t)?;
+        hits.check_lidar(&self.lidar)?;
         let c = self.config;
-        let (idx, pts) = unexplained_hits(map, pose, &self.lidar, ranges, c.tolerance)?;
+        let (idx, pts) = hits.unexplained(c.tolerance)?;
         for p in &pts {
             self.cells.insert(self.cell_of(*p), t);
         }
@@ -182,7 +193,9 @@ impl Memory {
     /// The remembered cells `(i, j)`, sorted; cell `(i, j)` covers
     /// `origin + [i, j] * resolution .. origin + [i + 1, j + 1] * resolution`.
     pub fn cells(&self) -> Vec<(i64, i64)> {
-        self.cells.keys().copied().collect()
+        let mut cells: Vec<(i64, i64)> = self.cells.keys().copied().collect();
+        cells.sort_unstable();
+        cells
     }
 
     /// The map plus the remembered cells, the world A* re-plans on: the cells marked in the map's
@@ -401,10 +414,20 @@ fn py_floordiv(a: f64, b: f64) -> f64 {
     }
 }
 
-/// Whether `p` lies within `reach` of the segment `a b`.
+/// Whether `p` lies within `reach` of the segment `a b`: `hypot(p - q) <= reach` for the
+/// nearest point `q`, decided on the squares unless they are within rounding of the bound.
+#[inline]
 fn near(a: [f64; 2], b: [f64; 2], p: [f64; 2], reach: f64) -> bool {
     let q = project(a, b, p);
-    (p[0] - q[0]).hypot(p[1] - q[1]) <= reach
+    let (dx, dy) = (p[0] - q[0], p[1] - q[1]);
+    let (d2, r2) = (dx * dx + dy * dy, reach * reach);
+    if d2 < r2 * (1.0 - 1e-9) {
+        true
+    } else if d2 > r2 * (1.0 + 1e-9) + f64::MIN_POSITIVE {
+        false
+    } else {
+        dx.hypot(dy) <= reach
+    }
 }
 
 /// The point of the segment `a b` nearest `p`.

@@ -27,6 +27,7 @@ mod tests;
 mod tracker;
 
 pub use images::wall_images;
-pub use lidar::{unexplained_hits, Lidar};
+pub(crate) use lidar::check_time;
+pub use lidar::{unexplained_hits, Lidar, ScanHits};
 pub use memory::{Memory, MemoryConfig};
 pub use tracker::{Perception, Track, TrackerConfig};

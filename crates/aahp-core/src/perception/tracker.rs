@@ -1,10 +1,10 @@
 //! The moving-obstacle tracker: what the robot knows of movers from its own scans.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
 use super::circle::{fit_circle, mean};
 use super::kalman::Axis;
-use super::lidar::{check_time, unexplained_hits, Lidar};
+use super::lidar::{check_time, Lidar, ScanHits};
 use crate::error::{Error, Result};
 use crate::planner::MovingDisc;
 use crate::world::check_pose;
@@ -422,7 +422,7 @@ pub struct Perception {
     lidar: Lidar,
     tracks: Vec<Track>,
     /// Settle cells: `(first, last)` time of the current streak of hits.
-    cells: HashMap<(i64, i64), (f64, f64)>,
+    cells: FxHashMap<(i64, i64), (f64, f64)>,
 }
 
 impl Perception {
@@ -437,7 +437,7 @@ impl Perception {
             config,
             lidar,
             tracks: Vec::new(),
-            cells: HashMap::new(),
+            cells: FxHashMap::default(),
         })
     }
 
@@ -470,7 +470,18 @@ impl Perception {
     pub fn observe(&mut self, map: &World, pose: Pose2, ranges: &[f64], t: f64) -> Result<()> {
         check_time(t)?;
         check_pose(pose)?;
-        let (meas, walls) = self.clusters(map, pose, ranges, t)?;
+        self.observe_hits(&ScanHits::new(map, pose, &self.lidar, ranges)?, t)
+    }
+
+    /// [`Perception::observe`] of a scan's hits already found ([`ScanHits`], shared with the
+    /// memory).
+    ///
+    /// # Errors
+    /// [`Error::Shape`] for hits of another lidar, [`Error::InvalidValue`] for a non-finite time.
+    pub fn observe_hits(&mut self, hits: &ScanHits, t: f64) -> Result<()> {
+        check_time(t)?;
+        hits.check_lidar(&self.lidar)?;
+        let (meas, walls) = self.clusters(hits, t)?;
         let c = self.config;
         self.tracks.retain(|tr| t - tr.seen <= c.coast);
         if !walls.is_empty() {
@@ -494,12 +505,25 @@ impl Perception {
                 tr.t = t;
             }
         }
-        let mut pairs: Vec<(f64, usize, usize)> =
-            Vec::with_capacity(self.tracks.len() * meas.len());
+        // How far from its prediction a track takes a cluster. A track's reach holds until it is
+        // matched (nothing else changes it), so the pairs beyond it are dropped before the sort:
+        // the matching is the one of every pair, nearest first.
+        let reach = |tr: &Track| {
+            if tr.moving {
+                let since = t - tr.seen;
+                (c.gate + 3.0 * tr.x.pp.max(tr.y.pp).sqrt()).min(c.gate + c.max_speed * since)
+            } else {
+                c.gate // a static obstacle is where it was, however long it was hidden
+            }
+        };
+        let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(2 * self.tracks.len());
         for (i, tr) in self.tracks.iter().enumerate() {
+            let r = reach(tr);
             for (j, m) in meas.iter().enumerate() {
                 let d = (tr.x.p - m.center[0]).hypot(tr.y.p - m.center[1]);
-                pairs.push((d, i, j));
+                if d <= r {
+                    pairs.push((d, i, j));
+                }
             }
         }
         pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
@@ -509,20 +533,11 @@ impl Perception {
         let mut structure = vec![false; self.tracks.len()];
         let inc = self.lidar.angle_increment;
         let var = |m: &Cluster| c.noise * c.noise + (m.range * inc) * (m.range * inc);
-        for (d, i, j) in pairs {
+        for (_, i, j) in pairs {
             if used_t[i] || used_m[j] {
                 continue;
             }
             let tr = &mut self.tracks[i];
-            let reach = if tr.moving {
-                let since = t - tr.seen;
-                (c.gate + 3.0 * tr.x.pp.max(tr.y.pp).sqrt()).min(c.gate + c.max_speed * since)
-            } else {
-                c.gate // a static obstacle is where it was, however long it was hidden
-            };
-            if d > reach {
-                continue;
-            }
             used_t[i] = true;
             used_m[j] = true;
             let m = meas[j];
@@ -639,15 +654,10 @@ impl Perception {
         Ok(self.moving_discs())
     }
 
-    fn clusters(
-        &mut self,
-        map: &World,
-        pose: Pose2,
-        ranges: &[f64],
-        t: f64,
-    ) -> Result<(Vec<Cluster>, Vec<[f64; 2]>)> {
+    fn clusters(&mut self, hits: &ScanHits, t: f64) -> Result<(Vec<Cluster>, Vec<[f64; 2]>)> {
         let c = self.config;
-        let (mut idx, mut pts) = unexplained_hits(map, pose, &self.lidar, ranges, c.tolerance)?;
+        let (mut idx, mut pts) = hits.unexplained(c.tolerance)?;
+        let pose = hits.pose();
         let o = [pose.x, pose.y];
         // Structure: the hits of a cluster larger than `max_radius`, found before the settled
         // cells split it into pieces small enough to pass for walkers.
