@@ -108,6 +108,27 @@ def test_the_tracker_takes_parameters_by_name() -> None:
         aahp.Navigator(sc, "aahp", tracker={"noise": "small"})  # type: ignore[dict-item]
 
 
+def test_perceived_gives_the_discs_of_the_walker_in_view() -> None:
+    # A walker crossing 1.5 m ahead of a robot standing in an empty map, scanned at 10 Hz: after
+    # a few scans the perceived discs hold one at the walker, moving its way; no tracker, none.
+    sc = dataclasses.replace(scenario(), world=aahp.World(size=(10.0, 10.0)), predict="auto")
+    nav = aahp.Navigator(sc, "aahp")
+    assert nav.tracks and nav.perceived.shape == (0, 6)
+    fov, n = sc.lidar
+    pose = (2.0, 5.0, 0.0)
+    for k in range(8):
+        t = 0.1 * k
+        truth = aahp.World(size=(10.0, 10.0), obstacles=[aahp.Circle(3.5, 3.5 + 0.8 * t, 0.25)])
+        nav.tick(t, pose, (0.0, 0.0), aahp.LaserScan(truth.scan(pose, fov, n, 3.5), -0.5 * fov, fov / (n - 1), 3.5))
+    d = nav.perceived
+    near = d[np.hypot(d[:, 0] - 3.5, d[:, 1] - (3.5 + 0.8 * 0.7)) < 0.2]
+    assert len(near) == 1, d
+    assert near[0, 3] == pytest.approx(0.8, abs=0.2) and abs(near[0, 2]) < 0.2
+    off = aahp.Navigator(dataclasses.replace(sc, predict="none"), "aahp")
+    off.tick(0.0, pose, (0.0, 0.0), aahp.LaserScan(truth.scan(pose, fov, n, 3.5), -0.5 * fov, fov / (n - 1), 3.5))
+    assert not off.tracks and off.perceived.shape == (0, 6)
+
+
 def test_jump_kinematics_give_the_pose_and_need_a_scan_every_tick() -> None:
     sc = scenario("jump")
     nav = aahp.Navigator(sc, "aahp")

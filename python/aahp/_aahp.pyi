@@ -180,6 +180,7 @@ class Navigator:
         recovery: tuple[bool, float, int],
         horizon: tuple[float, float],
         scan_margin: float,
+        walking_speed: float | None = None,
     ) -> Navigator: ...
     def tick(
         self,
@@ -232,6 +233,8 @@ class Navigator:
         self, t: float, pose: tuple[float, float, float], ranges: npt.NDArray[np.float64], fov: float
     ) -> None:
         """A scan between two decisions, for the tracker."""
+    def perceived(self) -> npt.NDArray[np.float64]:
+        """The moving discs (k, 6) the last scan's perception gave the planner."""
     @property
     def replans(self) -> int: ...
     @property

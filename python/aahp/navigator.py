@@ -237,6 +237,14 @@ class Navigator:
         return int(getattr(self._core, "replans", 0))
 
     @property
+    def perceived(self) -> np.ndarray:
+        """The moving discs ``(k, 6)`` (``cx, cy, vx, vy, radius, growth``) that the last scan's
+        perception gave the planner: the tracked movers that are not static, and their wall
+        images; empty without a tracker."""
+        get = getattr(self._core, "perceived", None)
+        return np.asarray(get()) if get is not None else np.zeros((0, 6))
+
+    @property
     def tracks(self) -> bool:
         """Whether the scans feed the tracker of moving obstacles (``predict`` "auto" or
         "linear")."""

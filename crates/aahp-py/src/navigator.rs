@@ -269,6 +269,11 @@ impl PyNavigator {
         self.inner.replans()
     }
 
+    /// The moving discs `(k, 6)` the last scan's perception gave the planner.
+    fn perceived<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        crate::perception::disc_array(py, self.inner.perceived())
+    }
+
     /// Whether the scans feed a tracker.
     #[getter]
     fn tracks(&self) -> bool {

@@ -342,6 +342,12 @@ impl Navigator {
         self.senses.as_ref().is_some_and(Senses::remembers)
     }
 
+    /// The moving discs the last scan's perception gave the planner (tracked movers and their
+    /// wall images; empty without a tracker).
+    pub fn perceived(&self) -> &[MovingDisc] {
+        self.senses.as_ref().map_or(&[], |s| &s.discs)
+    }
+
     /// Re-plans of the reference path so far.
     pub fn replans(&self) -> usize {
         self.senses.as_ref().map_or(0, |s| s.replans)

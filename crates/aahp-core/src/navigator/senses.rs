@@ -76,6 +76,8 @@ pub(super) struct Senses {
     /// Tick of the last re-plan attempt.
     last_replan: Option<u64>,
     pub(super) replans: usize,
+    /// The moving discs of the last scan perceived (wall images included).
+    pub(super) discs: Vec<MovingDisc>,
 }
 
 impl Senses {
@@ -110,6 +112,7 @@ impl Senses {
             memory: None,
             last_replan: None,
             replans: 0,
+            discs: Vec::new(),
         };
         s.build()?;
         Ok(s)
@@ -142,6 +145,7 @@ impl Senses {
 
     pub(super) fn reset(&mut self) -> Result<()> {
         self.replans = 0;
+        self.discs.clear();
         self.geometry = self.cfg.geometry;
         self.build()
     }
@@ -224,6 +228,7 @@ impl Senses {
             }
             None => Vec::new(),
         };
+        self.discs.clone_from(&discs);
         Ok((discs, new_path))
     }
 

@@ -138,6 +138,51 @@ fn a_slow_walker_that_has_gone_somewhere_is_moving() {
     }
 }
 
+/// `corridor_crossing(5024)`'s and `(5066)`'s collisions in miniature: a walker crossing at
+/// 0.9 m/s turns round at the corridor's wall (a mapped wall, so it is the only obstacle the
+/// tracker sees), 1.5 m from a robot that stands. Through the turn its velocity estimate passes
+/// below `min_speed`: it must stay a disc (unknown again) until it has shown it stands, never
+/// static at once. Before, it was static at the turn: no disc, and the robot stepped into it.
+#[test]
+fn a_walker_turning_round_at_a_wall_stays_a_disc() {
+    let map = World::new([8.0, 5.0], &[]).unwrap();
+    let lidar = Lidar::spread(TAU, 360, 3.5);
+    let mut p = Perception::new(TrackerConfig::default(), lidar).unwrap();
+    let pose = Pose2::new(2.5, 1.0, 0.0);
+    // Down from y = 3.5 to y = 0.35 (the wall at y = 0) at 0.9 m/s, then back up.
+    let y = |t: f64| {
+        let down = 3.5 - 0.9 * t;
+        if down >= 0.35 {
+            down
+        } else {
+            0.35 + (0.35 - down)
+        }
+    };
+    let turn = (3.5 - 0.35) / 0.9;
+    let mut was_moving = false;
+    for k in 0..60 {
+        let t = 0.1 * k as f64;
+        let truth = World::new([8.0, 5.0], &[circle(4.0, y(t), 0.27)]).unwrap();
+        let discs = p
+            .update(&map, pose, &scan(&truth, pose, &lidar), t)
+            .unwrap();
+        was_moving |= p.tracks().iter().any(|tr| tr.is_moving());
+        if was_moving && t > turn - 1.0 {
+            let near = discs
+                .iter()
+                .filter(|d| (d.center[0] - 4.0).hypot(d.center[1] - y(t)) < 0.3)
+                .count();
+            assert!(
+                near >= 1,
+                "t = {t:.1} ({:.1} s from the turn): no disc at the walker: {:?}",
+                t - turn,
+                p.tracks()
+            );
+        }
+    }
+    assert!(was_moving, "the walker was never moving");
+}
+
 /// A disc's growth is `growth_sigma` velocity deviations: large when the walker has just been
 /// seen, smaller once its velocity is known; a constant when one is set.
 #[test]

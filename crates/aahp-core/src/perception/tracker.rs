@@ -581,12 +581,22 @@ impl Perception {
             tr.seen = t;
             tr.hits += 1;
             let speed = tr.x.v.hypot(tr.y.v);
+            let was_moving = tr.moving;
             tr.moving = speed >= c.min_speed
                 && (tr.moving
                     || (tr.hits >= c.min_hits
                         && tr.displacement_chi2() > c.moving_chi2
                         && (tr.velocity_chi2() > c.moving_chi2
                             || tr.displacement_chi2() > c.moved_chi2)));
+            if was_moving && !tr.moving {
+                // A mover that slows below `min_speed` (a walker turning round at a wall, or
+                // stopping) is not a pole: unknown again, a disc, until `min_hits` scans show it
+                // standing. It was static at once before, and walkers turning at a wall were hit
+                // (dev corridors 5024, 5066).
+                tr.hits = 0;
+                tr.anchor = m.center;
+                tr.anchor_var = r;
+            }
         }
         if structure.iter().any(|&s| s) {
             let mut k = 0;
