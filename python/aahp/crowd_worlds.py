@@ -90,12 +90,15 @@ def _benchmark_scenario(kind: str, seed: int, humans: list[tuple[float, float, f
     kw: dict[str, Any] = dict(
         # The robot's settings for crowds, chosen on development seeds (docs/crowds.md):
         # candidates all round (it may step aside or back), predicted human discs growing at
-        # 0.2 m/s (a human's velocity changes as it gives way to others), and with world sensing
-        # the humans predicted by ORCA run forward on the observed crowd as well (predict="orca").
+        # 0.3 m/s (a human's velocity changes as it gives way to others), with world sensing the
+        # humans predicted by ORCA run forward on the observed crowd as well (predict="orca"),
+        # and a move safe when the robot can stand or go on at its velocity for the dwell
+        # (dwell_go_on: a robot as fast as the humans need not be able to stop in their way).
         fov=2 * math.pi,
         n_candidates=145,
-        track_growth=0.2,
+        track_growth=0.3,
         predict="orca",
+        dwell_go_on=True,
         robot_speed=ROBOT_SPEED,
         time_limit=TIME_LIMIT,
         goal_tolerance=ROBOT_RADIUS,

@@ -49,10 +49,10 @@ class _Spec:
     def _world_core(self) -> Any:
         return self._core
 
-    def _sensor(self) -> tuple[float, float, float, float, float, int, int, int, str, str]:
+    def _sensor(self) -> tuple[float, float, float, float, float, int, int, int, str, str, bool]:
         lp = self._lp
         return (lp.robot_radius, lp.sensor_range, lp.step_length, lp.fov, lp.fov, lp.n_candidates,
-                lp.n_rays, lp.n_rays, lp.feasibility, lp.safety_ratio)
+                lp.n_rays, lp.n_rays, lp.feasibility, lp.safety_ratio, bool(_S["dwell_go_on"]))
 
 
 class LocalPlanner:

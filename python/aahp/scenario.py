@@ -128,6 +128,11 @@ class Scenario:
         With ``predict="auto"``: seconds after a step during which the robot, were it to stop at
         the candidate, must stay clear of every predicted mover (keeps it out of an approaching
         walker's way; 0 checks the step alone).
+    dwell_go_on : bool, default False
+        With a dwell: a candidate is also safe when the robot, instead of stopping there, could
+        go on at the step's velocity for the dwell and stay clear of every predicted mover (one
+        of the two ways must keep clear of all of them). The crowd kinds set it
+        (``docs/crowds.md``, "Going on"). The default is the core's.
     recovery : {"auto", "none", "rotate"}, default "auto"
         When no candidate is feasible: end the episode as ``stuck`` (``"none"``, the paper), or
         recover (``"rotate"``: the best move all round, an evasive move away from tracked movers,
@@ -222,6 +227,7 @@ class Scenario:
     scan_rate: float = 10.0
     track_growth: float | None = _aahp.Perception.defaults()["growth"]
     dwell: float = 2.0
+    dwell_go_on: bool = _S["dwell_go_on"]
     recovery: str = "auto"
     recovery_turn: float = _E["recovery_turn"]
     recovery_turns: int = _E["recovery_turns"]
@@ -299,8 +305,8 @@ class Scenario:
         ):
             if getattr(self, name) not in allowed:
                 raise _aahp.ScenarioError(f"{name}: must be one of {allowed}, got {getattr(self, name)!r}")
-        if not all(isinstance(getattr(self, k), (bool, np.bool_)) for k in ("stop_on_collision", "astar_shortcut", "traffic_loops")):
-            raise _aahp.ScenarioError("stop_on_collision, astar_shortcut and traffic_loops must be booleans")
+        if not all(isinstance(getattr(self, k), (bool, np.bool_)) for k in ("stop_on_collision", "astar_shortcut", "traffic_loops", "dwell_go_on")):
+            raise _aahp.ScenarioError("stop_on_collision, astar_shortcut, traffic_loops and dwell_go_on must be booleans")
         if not isinstance(self.name, str) or not isinstance(self.description, str):
             raise _aahp.ScenarioError("name and description must be strings")
         try:
@@ -473,7 +479,7 @@ class Scenario:
             cache[m] = _Reference(*ref)
         return cache[m]
 
-    def _sensor(self) -> tuple[float, float, float, float, float, int, int, int, str, str]:
+    def _sensor(self) -> tuple[float, float, float, float, float, int, int, int, str, str, bool]:
         lidar_fov, lidar_rays = self.lidar
         return (
             float(self.robot_radius),
@@ -486,6 +492,7 @@ class Scenario:
             lidar_rays,
             self.feasibility,
             self.safety_ratio,
+            bool(self.dwell_go_on),
         )
 
     def _world_core(self) -> Any:
@@ -613,6 +620,7 @@ _SECTIONS: dict[str, dict[str, str]] = {
         "scan_rate": "scan_rate",
         "track_growth": "track_growth",
         "dwell": "dwell",
+        "dwell_go_on": "dwell_go_on",
     },
     "simulation": {
         "goal_tolerance": "goal_tolerance",

@@ -19,8 +19,20 @@ use crate::scene::PyScene;
 use crate::world::PyWorld;
 
 /// `(robot_radius, range, step, fov, lidar_fov, n_candidates, n_rays, lidar_rays, feasibility,
-/// safety)`.
-type SensorArgs = (f64, f64, f64, f64, f64, usize, usize, usize, String, String);
+/// safety, dwell_go_on)`.
+type SensorArgs = (
+    f64,
+    f64,
+    f64,
+    f64,
+    f64,
+    usize,
+    usize,
+    usize,
+    String,
+    String,
+    bool,
+);
 /// `(dist_offset, rot_offset, safety_offset, relative)`.
 type CostArgs = (f64, f64, f64, bool);
 
@@ -54,6 +66,7 @@ pub(crate) fn sensor(s: SensorArgs) -> PyResult<SensorConfig> {
         lidar_rays: s.7,
         feasibility,
         safety,
+        dwell_go_on: s.10,
     })
 }
 
@@ -598,6 +611,7 @@ fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     sensor.set_item("sensor_range", s.range)?;
     sensor.set_item("fov", s.fov)?;
     sensor.set_item("n_candidates", s.n_candidates)?;
+    sensor.set_item("dwell_go_on", s.dwell_go_on)?;
     sensor.set_item("n_rays", s.n_rays)?;
     sensor.set_item("feasibility", "swept")?;
     sensor.set_item("safety_ratio", "area")?;

@@ -73,6 +73,14 @@ pub struct SensorConfig {
     pub feasibility: Feasibility,
     /// How the eq. 18 ratio of a scan is computed.
     pub safety: SafetyRatio,
+    /// With moving obstacles and a dwell ([`super::WithMovers`]): whether a move is also safe
+    /// when the robot, instead of standing at the candidate for the dwell, could go on at the
+    /// step's velocity and stay clear of every predicted disc ([`super::WithMovers::go_on`]).
+    /// `false` (the default): the robot must be able to stop at the candidate, as before. The
+    /// crowd scenario kinds set it (`docs/crowds.md`, "Going on"): a jump robot as fast as the
+    /// humans can always keep moving, and standing still in a non-reacting human's way is
+    /// what made it flee along the human's path.
+    pub dwell_go_on: bool,
 }
 
 impl Default for SensorConfig {
@@ -91,6 +99,7 @@ impl Default for SensorConfig {
             lidar_rays: 61,
             feasibility: Feasibility::Swept,
             safety: SafetyRatio::Area,
+            dwell_go_on: false,
         }
     }
 }

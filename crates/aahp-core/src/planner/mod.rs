@@ -526,7 +526,8 @@ impl Planner {
         if movers.is_empty() {
             self.step_in(world, pose)
         } else {
-            let env = WithMovers::new(world, movers, horizon[0], horizon[1])?;
+            let env = WithMovers::new(world, movers, horizon[0], horizon[1])?
+                .going_on(self.sensor.dwell_go_on);
             self.step_in(&env, pose)
         }
     }

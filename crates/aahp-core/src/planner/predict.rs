@@ -96,6 +96,11 @@ pub struct WithMovers<'a, S> {
     /// Seconds after the step during which the robot, were it to stop at the candidate, must
     /// stay clear of every disc (0: only the step itself is checked).
     pub dwell: f64,
+    /// Whether going on at the step's velocity for the dwell is also a way to stay clear (a
+    /// robot that can keep moving need not be able to stop at the candidate): a move is then
+    /// feasible when standing at the candidate, or going on straight from it, keeps clear of
+    /// every disc for the dwell. `false` (standing only) unless [`WithMovers::going_on`].
+    pub go_on: bool,
 }
 
 impl<'a, S> WithMovers<'a, S> {
@@ -124,7 +129,13 @@ impl<'a, S> WithMovers<'a, S> {
             discs,
             horizon,
             dwell,
+            go_on: false,
         })
+    }
+
+    /// The same with [`WithMovers::go_on`] set to `go_on`.
+    pub fn going_on(self, go_on: bool) -> Self {
+        Self { go_on, ..self }
     }
 
     fn ray(&self, o: [f64; 2], angle: f64, r: f64) -> f64 {
@@ -220,6 +231,7 @@ impl<S: Sensed> Sensed for WithMovers<'_, S> {
             discs: self.discs,
             horizon: self.horizon,
             dwell: self.dwell,
+            go_on: self.go_on,
         }
     }
 }
@@ -229,6 +241,7 @@ struct MoversNear<'a, N> {
     discs: &'a [MovingDisc],
     horizon: f64,
     dwell: f64,
+    go_on: bool,
 }
 
 impl<N: Near> Near for MoversNear<'_, N> {
@@ -247,34 +260,45 @@ impl<N: Near> Near for MoversNear<'_, N> {
     /// already within `r` of a disc (a track is an estimate), a move is allowed only if it
     /// opens the gap from its start: the way out of a contact, never deeper into it.
     fn segment_clear(&self, a: [f64; 2], b: [f64; 2], r: f64) -> bool {
-        self.inner.segment_clear(a, b, r)
-            && self.discs.iter().all(|m| {
-                let h = self.horizon;
+        if !self.inner.segment_clear(a, b, r) {
+            return false;
+        }
+        let h = self.horizon;
+        // The move itself.
+        let moved = self.discs.iter().all(|m| {
+            let (rb, _) = m.relative(b, h, self.dwell);
+            match first_within(m.center, [r + m.radius, m.growth * h], a, rb) {
+                None => true,
+                // Already inside: the closest point of the relative move is its start.
+                Some(u) => {
+                    u == 0.0
+                        && (rb[0] - a[0]) * (a[0] - m.center[0])
+                            + (rb[1] - a[1]) * (a[1] - m.center[1])
+                            >= 0.0
+                }
+            }
+        });
+        if !moved || self.dwell <= 0.0 {
+            return moved;
+        }
+        // Then the dwell: standing at b, in the disc's frame b - v h -> b - v (h + dwell); or,
+        // with `go_on`, going on at the step's velocity, b - v h -> b + (b - a) dwell / h -
+        // v (h + dwell). One of the two must keep clear of every disc.
+        let clear_after = |go: f64| {
+            self.discs.iter().all(|m| {
                 let (rb, rc) = m.relative(b, h, self.dwell);
-                let reach = r + m.radius;
-                // Then standing at b for `dwell` s: in the disc's frame, b - v h -> b - v (h + dwell).
-                if self.dwell > 0.0
-                    && first_within(
-                        m.center,
-                        [reach + m.growth * h, m.growth * self.dwell],
-                        rb,
-                        rc,
-                    )
-                    .is_some()
-                {
-                    return false;
-                }
-                match first_within(m.center, [reach, m.growth * h], a, rb) {
-                    None => true,
-                    // Already inside: the closest point of the relative move is its start.
-                    Some(u) => {
-                        u == 0.0
-                            && (rb[0] - a[0]) * (a[0] - m.center[0])
-                                + (rb[1] - a[1]) * (a[1] - m.center[1])
-                                >= 0.0
-                    }
-                }
+                let end = [rc[0] + go * (b[0] - a[0]), rc[1] + go * (b[1] - a[1])];
+                first_within(
+                    m.center,
+                    [r + m.radius + m.growth * h, m.growth * self.dwell],
+                    rb,
+                    end,
+                )
+                .is_none()
             })
+        };
+        clear_after(0.0)
+            || (self.go_on && h > 0.0 && (a[0] != b[0] || a[1] != b[1]) && clear_after(self.dwell / h))
     }
 }
 
