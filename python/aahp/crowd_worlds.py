@@ -15,9 +15,11 @@ The robot's scenario fields follow the benchmark (``docs/crowds.md`` lists them)
 counts the goal reached within the robot's radius; here the robot then drives onto it), a 6 m,
 360-ray lidar (``sensor_range``; the benchmark's robot knows every human exactly, which is
 ``sensing="world"``, the default), 145 candidates all round (``fov`` 2 pi), predicted human
-discs growing at 0.2 m/s (``track_growth``; chosen on development seeds 0-99), with world
-sensing each human predicted by ORCA run forward on the observed crowd as well (``predict="orca"``,
-chosen on development seeds 0-999; ``docs/crowds.md``, "Predicting people"), the humans blind
+discs growing at 0.3 m/s with world sensing, 0.4 m/s with scan sensing (``track_growth``), with
+world sensing each human predicted by ORCA run forward on the observed crowd as well
+(``predict="orca"``), a move safe when the robot could stand at the candidate or go on at its
+velocity for the dwell (``dwell_go_on``; all chosen on development seeds 0-999,
+``docs/crowds.md``, "Predicting people" and "Going on"), the humans blind
 to the robot (``sees_robot=False``, the benchmark's "invisible" setting) unless asked. The map is a 30 m x 30 m open square about the origin (the
 benchmark has no walls; its border is beyond ORCA's 5 s obstacle horizon at 1 m/s from every
 start and goal).
@@ -90,13 +92,14 @@ def _benchmark_scenario(kind: str, seed: int, humans: list[tuple[float, float, f
     kw: dict[str, Any] = dict(
         # The robot's settings for crowds, chosen on development seeds (docs/crowds.md):
         # candidates all round (it may step aside or back), predicted human discs growing at
-        # 0.3 m/s (a human's velocity changes as it gives way to others), with world sensing the
+        # 0.3 m/s with world sensing and 0.4 m/s with scan sensing (a human's velocity changes as
+        # it gives way to others; a scan track's velocity is an estimate), with world sensing the
         # humans predicted by ORCA run forward on the observed crowd as well (predict="orca"),
         # and a move safe when the robot can stand or go on at its velocity for the dwell
         # (dwell_go_on: a robot as fast as the humans need not be able to stop in their way).
         fov=2 * math.pi,
         n_candidates=145,
-        track_growth=0.3,
+        track_growth=0.3 if sensing == "world" else 0.4,
         predict="orca",
         dwell_go_on=True,
         robot_speed=ROBOT_SPEED,
