@@ -221,7 +221,8 @@ def test_crowd_scenario_round_trips_through_toml():
 
     sc = circle_crossing(3, sees_robot=True)
     back = scenario_from_dict(tomllib.loads(scenario_to_toml(sc)))
-    assert back.movers == sc.movers and back.time_limit == 25.0 and back.track_growth == 0.2
+    assert back.movers == sc.movers and back.time_limit == 25.0 and back.track_growth == sc.track_growth
+    assert back.dwell_go_on is True
 
 
 # ---- the ORCA rollout prediction (predict="orca", the crowd settings) ----------------------------
@@ -245,8 +246,34 @@ def test_the_crowd_settings_reach_the_goal_where_constant_velocity_collided():
         assert res.min_separation > 0
     # The same episodes with the constant-velocity prediction alone collide: what the test checks
     # is the prediction, not luck of the seeds.
-    old = [aahp.simulate(circle_crossing(s, predict="auto"), crowd_planner()).outcome for s in _CV_COLLIDED]
+    old = [aahp.simulate(circle_crossing(s, predict="auto", dwell_go_on=False, track_growth=0.2), crowd_planner()).outcome
+           for s in _CV_COLLIDED]
     assert old.count("collision") >= 4, old
+
+
+# ---- going on instead of standing for the dwell (dwell_go_on, the crowd settings) ---------------
+
+
+def test_dwell_go_on_is_off_by_default_and_on_in_the_crowd_kinds():
+    assert aahp.Scenario(aahp.World(size=(10, 10)), (3, 3, 0), (7, 7)).dwell_go_on is False
+    assert circle_crossing(0).dwell_go_on and square_crossing(0).dwell_go_on
+    assert circle_crossing(0, dwell_go_on=False).dwell_go_on is False
+    # The scan tracks' discs grow faster than the exact ones.
+    assert circle_crossing(0, sensing="scan").track_growth > circle_crossing(0).track_growth
+    with pytest.raises(aahp.ScenarioError, match="dwell_go_on"):
+        dataclasses.replace(circle_crossing(0), dwell_go_on=1)
+
+
+def test_going_on_does_not_flee_along_a_human_path():
+    # Development seed 5: standing at each candidate for the dwell, the robot fled ahead of the
+    # crowd walking its way (docs/crowds.md, "Going on"); able to go on, it crosses.
+    from aahp.crowd_worlds import crowd_planner
+
+    go = aahp.simulate(circle_crossing(5), crowd_planner())
+    stand = aahp.simulate(circle_crossing(5, dwell_go_on=False), crowd_planner())
+    assert go.outcome == "reached" and go.collisions == 0
+    assert go.recoveries < stand.recoveries
+    assert go.time < stand.time and go.distance < stand.distance
 
 
 def test_orca_prediction_discs():

@@ -298,7 +298,10 @@ impl<N: Near> Near for MoversNear<'_, N> {
             })
         };
         clear_after(0.0)
-            || (self.go_on && h > 0.0 && (a[0] != b[0] || a[1] != b[1]) && clear_after(self.dwell / h))
+            || (self.go_on
+                && h > 0.0
+                && (a[0] != b[0] || a[1] != b[1])
+                && clear_after(self.dwell / h))
     }
 }
 
@@ -439,6 +442,38 @@ mod tests {
         assert!(careful
             .near([10.0, 10.0], 5.0)
             .segment_clear([10.0, 10.0], [8.0, 10.0], 0.25));
+    }
+
+    #[test]
+    fn going_on_is_a_way_out_only_when_it_clears_every_disc() {
+        let w = open();
+        // A walker 2 m below the candidate (12, 10), walking up at 1 m/s; the robot moves
+        // (11.5, 10) -> (12, 10) in 0.5 s. Standing there it is hit within the 2 s dwell; going
+        // on at 1 m/s along +x it is 2.5 m further on when the walker crosses y = 10 at 2 s.
+        let m = [MovingDisc::new([12.0, 7.5], [0.0, 1.0], 0.3)];
+        let clear = |discs: &[MovingDisc], go_on: bool| {
+            let env = WithMovers::new(&w, discs, 0.5, 2.0).unwrap().going_on(go_on);
+            env.near([11.5, 10.0], 5.0)
+                .segment_clear([11.5, 10.0], [12.0, 10.0], 0.25)
+        };
+        assert!(!clear(&m, false));
+        assert!(clear(&m, true));
+        // A second walker standing 1.5 m ahead on the line: going on runs into it, standing is
+        // clear of it. Each way out clears one walker only: the move is not safe.
+        let both = [m[0], MovingDisc::new([13.5, 10.0], [0.0, 0.0], 0.3)];
+        assert!(clear(&both[1..], false));
+        assert!(!clear(&both[1..], true) || clear(&both[1..], false));
+        assert!(!clear(&both, true));
+        // Standing still is no move to go on with.
+        let env = WithMovers::new(&w, &m, 0.5, 2.0).unwrap().going_on(true);
+        assert!(!env
+            .near([12.0, 10.0], 5.0)
+            .segment_clear([12.0, 10.0], [12.0, 10.0], 0.25));
+        // Without a dwell only the move counts, either way.
+        let quick = WithMovers::new(&w, &both, 0.5, 0.0).unwrap();
+        assert!(quick
+            .near([11.5, 10.0], 5.0)
+            .segment_clear([11.5, 10.0], [12.0, 10.0], 0.25));
     }
 
     #[test]
