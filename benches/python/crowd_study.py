@@ -3,7 +3,8 @@
 
 Held-out seeds only: 10000-10499 for the target cell (circle crossing, invisible, 5 humans: 500
 episodes, CrowdNav's test size), 10000-10099 for every other cell. The settings were chosen on
-development seeds 0-99 (circle crossing, invisible, 5 humans), which this script never runs.
+development seeds 0-99 (circle crossing, invisible, 5 humans; 0-999 for ``predict="orca"``,
+``track_growth`` and ``dwell_go_on``), which this script never runs.
 
 Policies: AAHP with the crowd weights (``aahp.crowd_worlds.crowd_planner``) with world and scan
 sensing; the fixed-weight ablation (AHP with W_obj1 on AAHP's A* target, ``"ahp-astar"``, as in
