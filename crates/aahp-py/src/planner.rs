@@ -19,24 +19,47 @@ use crate::scene::PyScene;
 use crate::world::PyWorld;
 
 /// `(robot_radius, range, step, fov, lidar_fov, n_candidates, n_rays, lidar_rays, feasibility,
-/// safety, dwell_go_on)`.
-type SensorArgs = (
-    f64,
-    f64,
-    f64,
-    f64,
-    f64,
-    usize,
-    usize,
-    usize,
-    String,
-    String,
-    bool,
-);
+/// safety)`.
+type SensorTuple = (f64, f64, f64, f64, f64, usize, usize, usize, String, String);
+
+/// The sensor's parameters from Python: [`SensorTuple`] followed by `dwell_go_on`, or the ten
+/// fields alone (`dwell_go_on` then takes the core's default, off).
+#[derive(Clone)]
+pub(crate) struct SensorArgs(SensorTuple, bool);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for SensorArgs {
+    type Error = PyErr;
+
+    fn extract(ob: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        type Eleven = (
+            f64,
+            f64,
+            f64,
+            f64,
+            f64,
+            usize,
+            usize,
+            usize,
+            String,
+            String,
+            bool,
+        );
+        if let Ok(t) = ob.extract::<Eleven>() {
+            return Ok(Self(
+                (t.0, t.1, t.2, t.3, t.4, t.5, t.6, t.7, t.8, t.9),
+                t.10,
+            ));
+        }
+        let t: SensorTuple = ob.extract()?;
+        Ok(Self(t, SensorConfig::default().dwell_go_on))
+    }
+}
+
 /// `(dist_offset, rot_offset, safety_offset, relative)`.
 type CostArgs = (f64, f64, f64, bool);
 
-pub(crate) fn sensor(s: SensorArgs) -> PyResult<SensorConfig> {
+pub(crate) fn sensor(args: SensorArgs) -> PyResult<SensorConfig> {
+    let SensorArgs(s, dwell_go_on) = args;
     let feasibility = match s.8.as_str() {
         "swept" => Feasibility::Swept,
         "ray" => Feasibility::Ray,
@@ -66,7 +89,7 @@ pub(crate) fn sensor(s: SensorArgs) -> PyResult<SensorConfig> {
         lidar_rays: s.7,
         feasibility,
         safety,
-        dwell_go_on: s.10,
+        dwell_go_on,
     })
 }
 

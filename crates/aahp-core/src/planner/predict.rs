@@ -452,9 +452,13 @@ mod tests {
         // on at 1 m/s along +x it is 2.5 m further on when the walker crosses y = 10 at 2 s.
         let m = [MovingDisc::new([12.0, 7.5], [0.0, 1.0], 0.3)];
         let clear = |discs: &[MovingDisc], go_on: bool| {
-            let env = WithMovers::new(&w, discs, 0.5, 2.0).unwrap().going_on(go_on);
-            env.near([11.5, 10.0], 5.0)
-                .segment_clear([11.5, 10.0], [12.0, 10.0], 0.25)
+            let env = WithMovers::new(&w, discs, 0.5, 2.0)
+                .unwrap()
+                .going_on(go_on);
+            let ok = env
+                .near([11.5, 10.0], 5.0)
+                .segment_clear([11.5, 10.0], [12.0, 10.0], 0.25);
+            ok
         };
         assert!(!clear(&m, false));
         assert!(clear(&m, true));
@@ -462,8 +466,7 @@ mod tests {
         // clear of it. Each way out clears one walker only: the move is not safe.
         let both = [m[0], MovingDisc::new([13.5, 10.0], [0.0, 0.0], 0.3)];
         assert!(clear(&both[1..], false));
-        assert!(!clear(&both[1..], true) || clear(&both[1..], false));
-        assert!(!clear(&both, true));
+        assert!(!clear(&both, true) && !clear(&both, false));
         // Standing still is no move to go on with.
         let env = WithMovers::new(&w, &m, 0.5, 2.0).unwrap().going_on(true);
         assert!(!env
