@@ -190,6 +190,7 @@ pub fn load(name: &'static str) -> Scenario {
             lidar_rays: field(&doc, "sensor", "lidar_rays", n_rays as f64) as usize,
             feasibility,
             safety: ds.safety,
+            dwell_go_on: ds.dwell_go_on,
         },
         astar: ReferenceConfig {
             resolution: field(&doc, "astar", "resolution", da.resolution),
