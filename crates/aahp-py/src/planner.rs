@@ -20,11 +20,46 @@ use crate::world::PyWorld;
 
 /// `(robot_radius, range, step, fov, lidar_fov, n_candidates, n_rays, lidar_rays, feasibility,
 /// safety)`.
-type SensorArgs = (f64, f64, f64, f64, f64, usize, usize, usize, String, String);
+type SensorTuple = (f64, f64, f64, f64, f64, usize, usize, usize, String, String);
+
+/// The sensor's parameters from Python: [`SensorTuple`] followed by `dwell_go_on`, or the ten
+/// fields alone (`dwell_go_on` then takes the core's default, off).
+#[derive(Clone)]
+pub(crate) struct SensorArgs(SensorTuple, bool);
+
+impl<'a, 'py> FromPyObject<'a, 'py> for SensorArgs {
+    type Error = PyErr;
+
+    fn extract(ob: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        type Eleven = (
+            f64,
+            f64,
+            f64,
+            f64,
+            f64,
+            usize,
+            usize,
+            usize,
+            String,
+            String,
+            bool,
+        );
+        if let Ok(t) = ob.extract::<Eleven>() {
+            return Ok(Self(
+                (t.0, t.1, t.2, t.3, t.4, t.5, t.6, t.7, t.8, t.9),
+                t.10,
+            ));
+        }
+        let t: SensorTuple = ob.extract()?;
+        Ok(Self(t, SensorConfig::default().dwell_go_on))
+    }
+}
+
 /// `(dist_offset, rot_offset, safety_offset, relative)`.
 type CostArgs = (f64, f64, f64, bool);
 
-pub(crate) fn sensor(s: SensorArgs) -> PyResult<SensorConfig> {
+pub(crate) fn sensor(args: SensorArgs) -> PyResult<SensorConfig> {
+    let SensorArgs(s, dwell_go_on) = args;
     let feasibility = match s.8.as_str() {
         "swept" => Feasibility::Swept,
         "ray" => Feasibility::Ray,
@@ -54,6 +89,7 @@ pub(crate) fn sensor(s: SensorArgs) -> PyResult<SensorConfig> {
         lidar_rays: s.7,
         feasibility,
         safety,
+        dwell_go_on,
     })
 }
 
@@ -598,6 +634,7 @@ fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     sensor.set_item("sensor_range", s.range)?;
     sensor.set_item("fov", s.fov)?;
     sensor.set_item("n_candidates", s.n_candidates)?;
+    sensor.set_item("dwell_go_on", s.dwell_go_on)?;
     sensor.set_item("n_rays", s.n_rays)?;
     sensor.set_item("feasibility", "swept")?;
     sensor.set_item("safety_ratio", "area")?;

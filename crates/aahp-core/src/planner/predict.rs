@@ -96,6 +96,11 @@ pub struct WithMovers<'a, S> {
     /// Seconds after the step during which the robot, were it to stop at the candidate, must
     /// stay clear of every disc (0: only the step itself is checked).
     pub dwell: f64,
+    /// Whether going on at the step's velocity for the dwell is also a way to stay clear (a
+    /// robot that can keep moving need not be able to stop at the candidate): a move is then
+    /// feasible when standing at the candidate, or going on straight from it, keeps clear of
+    /// every disc for the dwell. `false` (standing only) unless [`WithMovers::going_on`].
+    pub go_on: bool,
 }
 
 impl<'a, S> WithMovers<'a, S> {
@@ -124,7 +129,13 @@ impl<'a, S> WithMovers<'a, S> {
             discs,
             horizon,
             dwell,
+            go_on: false,
         })
+    }
+
+    /// The same with [`WithMovers::go_on`] set to `go_on`.
+    pub fn going_on(self, go_on: bool) -> Self {
+        Self { go_on, ..self }
     }
 
     fn ray(&self, o: [f64; 2], angle: f64, r: f64) -> f64 {
@@ -220,6 +231,7 @@ impl<S: Sensed> Sensed for WithMovers<'_, S> {
             discs: self.discs,
             horizon: self.horizon,
             dwell: self.dwell,
+            go_on: self.go_on,
         }
     }
 }
@@ -229,6 +241,7 @@ struct MoversNear<'a, N> {
     discs: &'a [MovingDisc],
     horizon: f64,
     dwell: f64,
+    go_on: bool,
 }
 
 impl<N: Near> Near for MoversNear<'_, N> {
@@ -247,34 +260,48 @@ impl<N: Near> Near for MoversNear<'_, N> {
     /// already within `r` of a disc (a track is an estimate), a move is allowed only if it
     /// opens the gap from its start: the way out of a contact, never deeper into it.
     fn segment_clear(&self, a: [f64; 2], b: [f64; 2], r: f64) -> bool {
-        self.inner.segment_clear(a, b, r)
-            && self.discs.iter().all(|m| {
-                let h = self.horizon;
+        if !self.inner.segment_clear(a, b, r) {
+            return false;
+        }
+        let h = self.horizon;
+        // The move itself.
+        let moved = self.discs.iter().all(|m| {
+            let (rb, _) = m.relative(b, h, self.dwell);
+            match first_within(m.center, [r + m.radius, m.growth * h], a, rb) {
+                None => true,
+                // Already inside: the closest point of the relative move is its start.
+                Some(u) => {
+                    u == 0.0
+                        && (rb[0] - a[0]) * (a[0] - m.center[0])
+                            + (rb[1] - a[1]) * (a[1] - m.center[1])
+                            >= 0.0
+                }
+            }
+        });
+        if !moved || self.dwell <= 0.0 {
+            return moved;
+        }
+        // Then the dwell: standing at b, in the disc's frame b - v h -> b - v (h + dwell); or,
+        // with `go_on`, going on at the step's velocity, b - v h -> b + (b - a) dwell / h -
+        // v (h + dwell). One of the two must keep clear of every disc.
+        let clear_after = |go: f64| {
+            self.discs.iter().all(|m| {
                 let (rb, rc) = m.relative(b, h, self.dwell);
-                let reach = r + m.radius;
-                // Then standing at b for `dwell` s: in the disc's frame, b - v h -> b - v (h + dwell).
-                if self.dwell > 0.0
-                    && first_within(
-                        m.center,
-                        [reach + m.growth * h, m.growth * self.dwell],
-                        rb,
-                        rc,
-                    )
-                    .is_some()
-                {
-                    return false;
-                }
-                match first_within(m.center, [reach, m.growth * h], a, rb) {
-                    None => true,
-                    // Already inside: the closest point of the relative move is its start.
-                    Some(u) => {
-                        u == 0.0
-                            && (rb[0] - a[0]) * (a[0] - m.center[0])
-                                + (rb[1] - a[1]) * (a[1] - m.center[1])
-                                >= 0.0
-                    }
-                }
+                let end = [rc[0] + go * (b[0] - a[0]), rc[1] + go * (b[1] - a[1])];
+                first_within(
+                    m.center,
+                    [r + m.radius + m.growth * h, m.growth * self.dwell],
+                    rb,
+                    end,
+                )
+                .is_none()
             })
+        };
+        clear_after(0.0)
+            || (self.go_on
+                && h > 0.0
+                && (a[0] != b[0] || a[1] != b[1])
+                && clear_after(self.dwell / h))
     }
 }
 
@@ -415,6 +442,41 @@ mod tests {
         assert!(careful
             .near([10.0, 10.0], 5.0)
             .segment_clear([10.0, 10.0], [8.0, 10.0], 0.25));
+    }
+
+    #[test]
+    fn going_on_is_a_way_out_only_when_it_clears_every_disc() {
+        let w = open();
+        // A walker 2 m below the candidate (12, 10), walking up at 1 m/s; the robot moves
+        // (11.5, 10) -> (12, 10) in 0.5 s. Standing there it is hit within the 2 s dwell; going
+        // on at 1 m/s along +x it is 2.5 m further on when the walker crosses y = 10 at 2 s.
+        let m = [MovingDisc::new([12.0, 7.5], [0.0, 1.0], 0.3)];
+        let clear = |discs: &[MovingDisc], go_on: bool| {
+            let env = WithMovers::new(&w, discs, 0.5, 2.0)
+                .unwrap()
+                .going_on(go_on);
+            let ok = env
+                .near([11.5, 10.0], 5.0)
+                .segment_clear([11.5, 10.0], [12.0, 10.0], 0.25);
+            ok
+        };
+        assert!(!clear(&m, false));
+        assert!(clear(&m, true));
+        // A second walker standing 1.5 m ahead on the line: going on runs into it, standing is
+        // clear of it. Each way out clears one walker only: the move is not safe.
+        let both = [m[0], MovingDisc::new([13.5, 10.0], [0.0, 0.0], 0.3)];
+        assert!(clear(&both[1..], false));
+        assert!(!clear(&both, true) && !clear(&both, false));
+        // Standing still is no move to go on with.
+        let env = WithMovers::new(&w, &m, 0.5, 2.0).unwrap().going_on(true);
+        assert!(!env
+            .near([12.0, 10.0], 5.0)
+            .segment_clear([12.0, 10.0], [12.0, 10.0], 0.25));
+        // Without a dwell only the move counts, either way.
+        let quick = WithMovers::new(&w, &both, 0.5, 0.0).unwrap();
+        assert!(quick
+            .near([11.5, 10.0], 5.0)
+            .segment_clear([11.5, 10.0], [12.0, 10.0], 0.25));
     }
 
     #[test]
