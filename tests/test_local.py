@@ -86,3 +86,46 @@ def test_tracked_movers_are_avoided_in_space_and_time() -> None:
     assert nxt is not None and abs(nxt[1]) > 0.05
     with pytest.raises(aahp.ShapeError):
         lp.decide((0.0, 0.0, 0.0), free, -math.pi / 2, math.pi / 180, movers=[[1.0, 2.0]])
+
+
+def test_the_local_planner_is_a_view_of_a_navigator_and_decides_as_its_jump_tick() -> None:
+    """Away from the goal, decide is the Navigator's own jump tick from the same scan."""
+    w = aahp.World(size=(20, 12), obstacles=[aahp.Rect(6, 3, 8, 9), aahp.Circle(13, 4, 1.2)])
+    lp = aahp.LocalPlanner(aahp.AAHP(), robot_radius=0.25, step_length=0.5, goal=(19.0, 6.0), sensor_range=3.5,
+                           scan_margin=0.01)
+    assert isinstance(lp.navigator, aahp.Navigator) and lp.navigator.scenario.sensing == "scan"
+    assert not lp.navigator.tracks and not lp.navigator.remembers
+    sc = aahp.Scenario(w, (1.0, 6.0, 0.0), (19.0, 6.0), robot_radius=0.25, sensor_range=3.5, step_length=0.5,
+                       sensing="scan", predict="none", recovery="none", scan_margin=0.01)
+    nav = aahp.Navigator(sc, aahp.AAHP(), path=[sc.goal])
+    pose = sc.start
+    for k in range(15):
+        ranges = w.scan(pose, math.pi, 181, 3.5)
+        mine = lp.decide(pose, ranges, -math.pi / 2, math.pi / 180, range_max=3.5, dt=0.5, dwell=2.0)
+        cmd = nav.tick(0.5 * k, pose, scan=aahp.LaserScan(ranges, -math.pi / 2, math.pi / 180, 3.5))
+        assert cmd.pose is not None and mine == cmd.pose, k
+        pose = mine
+
+
+def test_near_the_goal_it_steps_onto_the_goal_and_on_it_it_stays() -> None:
+    lp = aahp.LocalPlanner(aahp.AAHP(), robot_radius=0.2, step_length=0.5, goal=(0.3, 0.0))
+    free = np.full(181, np.inf)
+    nxt = lp.decide((0.0, 0.0, 0.0), free, -math.pi / 2, math.pi / 180)
+    assert nxt is not None and nxt[:2] == (0.3, 0.0)
+    assert lp.decide((0.3, 0.0, 0.1), free, -math.pi / 2, math.pi / 180) == (0.3, 0.0, 0.1)
+    # A tolerance below the distance: the planner's own step, not onto the goal.
+    lp = aahp.LocalPlanner(aahp.AAHP(), robot_radius=0.2, step_length=0.5, goal=(0.3, 0.0), goal_tolerance=0.1)
+    nxt = lp.decide((0.0, 0.0, 0.0), free, -math.pi / 2, math.pi / 180)
+    assert nxt is not None and math.isclose(math.hypot(*nxt[:2]), 0.5)
+    with pytest.raises(aahp.AahpError):
+        aahp.LocalPlanner(aahp.AAHP(), robot_radius=0.2, step_length=0.5, goal=(1.0, 0.0), goal_tolerance=-1.0)
+
+
+def test_every_planner_that_decides_from_a_scan_is_served_and_orca_is_refused() -> None:
+    free = np.full(181, np.inf)
+    for planner in (aahp.AAHP(), aahp.AHP(), aahp.APF(), aahp.DWA(), aahp.PurePursuit()):
+        lp = aahp.LocalPlanner(planner, robot_radius=0.2, step_length=0.5, goal=(5.0, 0.0))
+        nxt = lp.decide((0.0, 0.0, 0.0), free, -math.pi / 2, math.pi / 180)
+        assert nxt is not None and 0.0 < nxt[0] <= 0.5 + 1e-9, type(planner).__name__
+    with pytest.raises(aahp.UnknownMethodError):
+        aahp.LocalPlanner(aahp.ORCA(), robot_radius=0.2, step_length=0.5, goal=(5.0, 0.0))

@@ -199,6 +199,20 @@ class Navigator:
     ]:
         """One tick: (v, w, status, local_goal, jump pose, reason, decided, braked, scan_safety, choice);
         with ``ranges`` and ``perceive`` (the centred fan, rad), perception and memory first."""
+    def decide_scan(
+        self,
+        pose: tuple[float, float, float],
+        ranges: npt.NDArray[np.float64],
+        angle_min: float,
+        angle_increment: float,
+        range_max: float,
+        scan_margin: float,
+        horizon: tuple[float, float],
+        movers: npt.NDArray[np.float64] | None = None,
+    ) -> tuple[
+        float, float, str, tuple[float, float] | None, tuple[float, float, float] | None, str, bool, bool, float, int
+    ]:
+        """One decision from this scan alone, as a jump: no perception, memory or clock."""
     def tick_scan(
         self,
         t: float,

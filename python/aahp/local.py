@@ -1,11 +1,15 @@
 """The planners on a real robot: decide from one ``sensor_msgs/LaserScan`` at a time.
 
-:class:`LocalPlanner` wraps any planner of :mod:`aahp.planners` and makes each decision from the
-arguments of :meth:`LocalPlanner.decide` alone (the pose, the scan's ranges and its angles), with
-exactly the code that ``Scenario(sensing="scan")`` uses in simulation: the scan's hits (and the
-links between consecutive hits closer than the robot's diameter) are the only obstacles; unseen
-space is taken as free. The ROS 2 node (:mod:`aahp.ros`, ``docs/ros.md``) hosts the whole
-:class:`aahp.Navigator` instead (decisions, recovery and the velocity controller).
+:class:`LocalPlanner` is a view of an :class:`aahp.Navigator` (the same object that runs
+:func:`aahp.simulate` and the ROS 2 node) that answers one question: "from this pose, given this
+scan, where next?". Each decision comes from the arguments of :meth:`LocalPlanner.decide`
+alone (the pose, the scan's ranges and its angles, and the moving obstacles you pass), with the
+navigator's goal checker and planner on exactly the obstacles that ``Scenario(sensing="scan")``
+uses in simulation: the scan's hits (and the links between consecutive hits closer than the
+robot's diameter); unseen space is taken as free. Nothing is tracked or remembered between two
+calls except the planner's progress along its path (``aahp-core``'s
+``Navigator::decide_scan``). The ROS 2 node (:mod:`aahp.ros`, ``docs/ros.md``) hosts the
+whole :class:`aahp.Navigator` instead (perception, recovery and the velocity controller).
 
 >>> import math, numpy as np, aahp
 >>> lp = aahp.LocalPlanner(aahp.AAHP(), robot_radius=0.2, step_length=0.5, goal=(5.0, 0.0))
@@ -24,44 +28,22 @@ from typing import Any
 import numpy as np
 
 from aahp import _aahp
+from aahp.navigator import Navigator
 from aahp.planners import AAHP, Planner
-from aahp.scenario import DEFAULTS
+from aahp.scenario import DEFAULTS, Scenario
+from aahp.world import World
 
 _S = DEFAULTS["sensor"]
 
 
-class _Spec:
-    """What a planner's ``build`` reads of a scenario, for a planner that has no world: the
-    placeholder world is never queried (decisions come from the scan)."""
-
-    def __init__(self, lp: LocalPlanner) -> None:
-        self._lp = lp
-        self.goal = lp.goal
-        self.sensor_range = lp.sensor_range
-        self.robot_radius = lp.robot_radius
-        self.step = lp.step_length
-        self.step_length = lp.step_length
-        self.fov = lp.fov
-        self.n_rays = lp.n_rays
-        self.robot_speed = 1.0
-        self._core = _aahp.WorldCore((1.0, 1.0), (0.0, 0.0), [])
-
-    def _world_core(self) -> Any:
-        return self._core
-
-    def _sensor(self) -> tuple[float, float, float, float, float, int, int, int, str, str]:
-        lp = self._lp
-        return (lp.robot_radius, lp.sensor_range, lp.step_length, lp.fov, lp.fov, lp.n_candidates,
-                lp.n_rays, lp.n_rays, lp.feasibility, lp.safety_ratio)
-
-
 class LocalPlanner:
-    """A planner deciding from lidar scans alone.
+    """A planner deciding from lidar scans alone: a view of an :class:`aahp.Navigator`.
 
     Parameters
     ----------
     planner : Planner
-        ``aahp.AAHP()``, ``aahp.AHP(...)``, ``aahp.APF()``, ... (its parameters are used as given).
+        ``aahp.AAHP()``, ``aahp.AHP(...)``, ``aahp.APF()``, ``aahp.DWA()``, ... (its parameters
+        are used as given). ``aahp.ORCA()`` needs the movers' states, not a scan: it is refused.
     robot_radius : float
         m.
     step_length : float
@@ -77,6 +59,16 @@ class LocalPlanner:
         As for :class:`aahp.Scenario` (candidates over ``fov``, ``n_rays`` per global-stage scan,
         the scan's obstacles taken ``scan_margin`` larger: default half the gap between two rays of
         the scan at ``step_length + 2 robot_radius``, as in simulation).
+    goal_tolerance : float, optional
+        Within this distance (m) of the goal the next pose is the goal itself when that move is
+        clear in the scan (the navigator's goal checker). Default: the step, as in a Scenario.
+
+    Attributes
+    ----------
+    navigator : Navigator
+        The navigator the decisions come from (jump kinematics, no recovery, no tracker or
+        memory), around ``scenario``: a map-less :class:`aahp.Scenario` centred on the goal
+        whose world is never queried (decisions come from the scan).
     """
 
     def __init__(
@@ -94,8 +86,9 @@ class LocalPlanner:
         feasibility: str = _S["feasibility"],
         safety_ratio: str = _S["safety_ratio"],
         scan_margin: float | None = None,
+        goal_tolerance: float | None = None,
     ) -> None:
-        from aahp.scenario import _count, _positive, _tuple
+        from aahp.scenario import _count, _non_negative, _positive, _tuple
 
         self.planner = AAHP() if planner is None else planner
         if not isinstance(self.planner, Planner):
@@ -103,8 +96,6 @@ class LocalPlanner:
         _positive("robot_radius", robot_radius)
         _positive("step_length", step_length)
         self.robot_radius, self.step_length = float(robot_radius), float(step_length)
-        from aahp.scenario import _non_negative
-
         if scan_margin is not None:
             _non_negative("scan_margin", scan_margin)
         self.scan_margin = None if scan_margin is None else float(scan_margin)
@@ -117,6 +108,8 @@ class LocalPlanner:
         self.fov, self.n_candidates, self.n_rays = float(fov), int(n_candidates), int(n_rays)
         self.feasibility, self.safety_ratio = feasibility, safety_ratio
         self.goal = _tuple("goal", goal, 2)
+        if goal_tolerance is not None:
+            _positive("goal_tolerance", goal_tolerance)
         if path is None:
             ref = np.asarray([self.goal], dtype=np.float64)
         else:
@@ -124,13 +117,23 @@ class LocalPlanner:
             if ref.ndim != 2 or ref.shape[1] != 2 or len(ref) == 0 or not np.isfinite(ref).all():
                 raise _aahp.ShapeError(f"path must be a finite (M, 2) array with M >= 1, got shape {ref.shape}")
         self.path = ref
-        spec = _Spec(self)
-        try:
-            _aahp.check_config(spec._sensor(), 1, None, 1.0, 1, 1.0)
-        except _aahp.AahpError as e:
-            raise _aahp.ScenarioError(str(e)) from None
-        uses = getattr(self.planner, "uses_astar", False)
-        self._core = self.planner.build(spec, ref if uses else None)  # type: ignore[arg-type]
+        # A map-less scenario: an empty square centred on the goal (the planners' world is never
+        # queried when they decide from a scan; A* does not run, the path is given).
+        side = 4.0 * (self.sensor_range + self.step_length + self.robot_radius)
+        gx, gy = self.goal
+        self.scenario = Scenario(
+            World(size=(side, side), origin=(gx - side / 2, gy - side / 2)), start=(gx, gy, 0.0), goal=(gx, gy),
+            robot_radius=self.robot_radius, sensor_range=self.sensor_range, step_length=self.step_length,
+            fov=self.fov, n_candidates=self.n_candidates, n_rays=self.n_rays, feasibility=feasibility,
+            safety_ratio=safety_ratio, sensing="scan", scan_margin=self.scan_margin, predict="none",
+            replan="never", recovery="none", goal_tolerance=goal_tolerance, astar_resolution=self.step_length,
+        )
+        self.navigator = Navigator(self.scenario, self.planner, path=ref)
+        if not isinstance(self.navigator._core, _aahp.Navigator):
+            raise _aahp.UnknownMethodError(
+                f"{type(self.planner).__name__} decides from the movers' states, not from a scan: "
+                "use aahp.Navigator with world sensing"
+            )
 
     def decide(
         self,
@@ -151,6 +154,9 @@ class LocalPlanner:
         tracked moving obstacles ``(cx, cy, vx, vy, radius)`` (m, m/s), or ``(n, 6)`` with the
         radius's growth over the prediction (m/s) last, are checked in space and time over the
         ``dt`` seconds the move takes and ``dwell`` seconds after it.
+
+        Within ``goal_tolerance`` of the goal the next pose is the goal when the move there is
+        clear; standing on the goal, it is ``pose`` itself.
         """
         from aahp.scenario import _tuple, scan_margin_at
         from aahp.world import _array, _real
@@ -170,10 +176,13 @@ class LocalPlanner:
             if discs.ndim != 2 or discs.shape[1] not in (5, 6):
                 raise _aahp.ShapeError(f"movers must have shape (n, 5) or (n, 6), got {discs.shape}")
         horizon = (_real(dt, "dt"), _real(dwell, "dwell"))
-        status, nx, ny, nth, _, _ = self._core.step_scan(x, y, th, r, a0, inc, rmax, margin, discs, horizon)
+        out = self.navigator._core.decide_scan((x, y, th), r, a0, inc, rmax, margin, horizon, discs)
+        status, to = out[2], out[4]
         if status == "stuck":
             return None
-        return (nx, ny, nth)
+        if status == "reached":
+            return (x, y, th)
+        return to
 
 
 __all__ = ["LocalPlanner"]

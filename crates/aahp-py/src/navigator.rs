@@ -261,6 +261,36 @@ impl PyNavigator {
         Ok(out(&c, &self.inner))
     }
 
+    /// One decision from this scan alone, as a jump (`Navigator::decide_scan`): no perception,
+    /// memory or clock; `horizon` (step time, dwell) and `scan_margin` for this decision only.
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (pose, ranges, angle_min, angle_increment, range_max, scan_margin, horizon, movers=None))]
+    fn decide_scan(
+        &mut self,
+        pose: (f64, f64, f64),
+        ranges: PyReadonlyArray1<'_, f64>,
+        angle_min: f64,
+        angle_increment: f64,
+        range_max: f64,
+        scan_margin: f64,
+        horizon: (f64, f64),
+        movers: Option<PyReadonlyArray2<'_, f64>>,
+    ) -> PyResult<TickOut> {
+        let d = discs(movers)?;
+        let scan = LaserScan {
+            angle_min,
+            angle_increment,
+            ranges: ranges.as_slice()?,
+            range_max,
+        };
+        let pose = Pose2::new(pose.0, pose.1, pose.2);
+        let c = self
+            .inner
+            .decide_scan(pose, scan, &d, [horizon.0, horizon.1], scan_margin)
+            .py()?;
+        Ok(out(&c, &self.inner))
+    }
+
     /// Re-plans of the reference path so far.
     #[getter]
     fn replans(&self) -> usize {

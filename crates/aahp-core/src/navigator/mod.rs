@@ -27,6 +27,7 @@ use crate::motion::{self, TrackConfig, Twist, UnicycleLimits};
 use crate::planner::{LaserScan, Method, MovingDisc, Planner, ScanMode, Sensed, Step, StepStatus};
 use crate::world::{wrap_angle, Pose2, ScanCloud, World};
 
+mod local;
 pub mod senses;
 use senses::Senses;
 pub use senses::{ReplanConfig, SensesConfig};
