@@ -38,6 +38,16 @@ from aahp import _aahp
 from aahp.dynamic import Mover, swept_contact
 from aahp.world import Circle
 
+
+def _growth(scenario: Any) -> float:
+    """The constant growth (m/s) of a reactive mover's disc: ``track_growth``, or the core's
+    default where the tracker grows its discs from their covariance (``None``)."""
+    g = scenario.track_growth
+    if g is None:
+        g = _aahp.Perception.defaults()["growth"]
+    return float(g) if g is not None else 0.0
+
+
 #: The crowd's longest sub-step (s): CrowdNav's time step.
 TIME_STEP = 0.25
 
@@ -157,8 +167,6 @@ class CrowdStepper:
         """The ORCA rollout predictor of this crowd for decisions of ``dt`` s: over ``dt +
         scenario.dwell``, the current-velocity discs growing at ``track_growth``."""
         if self._predictor is None or self._predictor[0] != dt:
-            from aahp.tracking import _growth
-
             self._predictor = (dt, _aahp.CrowdPredictor(scenario._world_core(), dt + scenario.dwell, self.time_step,
                                                         current_growth=_growth(scenario)))
         return self._predictor[1]

@@ -36,15 +36,7 @@ from typing import Any
 import numpy as np
 
 from aahp import _aahp
-
-
-def _growth(scenario: Any) -> float:
-    """The constant growth (m/s) of a reactive mover's disc: ``track_growth``, or the core's
-    default where the tracker grows its discs from their covariance (``None``)."""
-    g = scenario.track_growth
-    if g is None:
-        g = _aahp.Perception.defaults()["growth"]
-    return float(g) if g is not None else 0.0
+from aahp.crowd import _growth
 
 
 def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None) -> np.ndarray:
