@@ -23,7 +23,11 @@ NOT_IMPORTED = {"aahp.__main__"}
 NO_EXAMPLES = {
     "aahp._aahp": "the compiled binding; its Python-facing wrappers carry the examples",
     "aahp.cli": "the command line; tests/test_cli.py runs its commands",
-    "aahp.plotting": "figures; tests/test_plotting.py draws them",
+    "aahp.viz.plotting": "figures; tests/test_plotting.py draws them",
+    "aahp.worlds": "a floor's table of contents; its modules carry the examples",
+    "aahp.nav": "a floor's table of contents; its modules carry the examples",
+    "aahp.studies": "a floor's table of contents; its modules carry the examples",
+    "aahp.viz": "a floor's table of contents; its modules carry the examples",
     "aahp.ros.planner_node": "a ROS 2 node; tests/test_ros.py runs it over DDS",
     "aahp.ros.sim_node": "a ROS 2 node; tests/test_ros.py runs it over DDS",
 }
@@ -41,8 +45,8 @@ MODULES = package_modules()
 
 def test_every_module_is_enumerated() -> None:
     # A broken enumeration would silently test nothing.
-    expected = {"aahp", "aahp.ahp", "aahp.grid", "aahp.maps", "aahp.planners", "aahp.scenario",
-                "aahp.sim", "aahp.world", "aahp._aahp"}
+    expected = {"aahp", "aahp.nav.ahp", "aahp.worlds.grid", "aahp.worlds.maps", "aahp.nav.planners",
+                "aahp.worlds.scenario", "aahp.sim", "aahp.worlds.world", "aahp._aahp", "aahp._layout"}
     assert expected <= set(MODULES), sorted(expected - set(MODULES))
     assert set(NO_EXAMPLES) <= set(MODULES), "NO_EXAMPLES names a module that no longer exists"
 

@@ -27,10 +27,10 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from aahp import _aahp
-from aahp.random_maps import KINDS
-from aahp.planners import SHORTCUTS
-from aahp.report import FORMATS, format_table
-from aahp.scenario import SCENARIO_NAMES, Scenario, load_scenario, scenario
+from aahp.studies.random_maps import KINDS
+from aahp.nav.planners import SHORTCUTS
+from aahp.studies.report import FORMATS, format_table
+from aahp.worlds.scenario import SCENARIO_NAMES, Scenario, load_scenario, scenario
 from aahp.sim import PAPER_METHODS, compare, simulate
 
 _PLANNERS = (*SHORTCUTS, *PAPER_METHODS)
@@ -56,7 +56,7 @@ def _numbers(text: str, n: tuple[int, ...], what: str) -> tuple[float, ...]:
 
 
 def _map_world(path: str, resolution: float | None) -> Any:
-    from aahp.world import World
+    from aahp.worlds.world import World
 
     ext = Path(path).suffix.lower()
     if ext in (".yaml", ".yml"):
@@ -70,7 +70,7 @@ def _map_world(path: str, resolution: float | None) -> Any:
 
 def _map_scenario(args: argparse.Namespace) -> Scenario:
     """A map file and a real robot (``aahp run --map``): ``Scenario.for_robot`` of the flags."""
-    from aahp.random_maps import robot_scenario
+    from aahp.studies.random_maps import robot_scenario
 
     if not args.start or not args.goal:
         raise _aahp.InvalidValueError("--map needs --start X,Y,THETA and --goal X,Y")
@@ -213,7 +213,7 @@ def _executor(args: argparse.Namespace) -> tuple[Any, Any]:
             raise ImportError('--dask-scheduler needs dask.distributed: pip install "aahp[dask]"') from None
         client = Client(args.dask_scheduler)
         return client.get_executor(), client
-    from aahp.sweep import local_executor
+    from aahp.studies.sweep import local_executor
 
     if args.workers is not None and args.workers < 1:
         raise _aahp.InvalidValueError(f"--workers must be >= 1, got {args.workers}")
@@ -221,8 +221,8 @@ def _executor(args: argparse.Namespace) -> tuple[Any, Any]:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from aahp.random_maps import random_scenarios
-    from aahp.sweep import sweep
+    from aahp.studies.random_maps import random_scenarios
+    from aahp.studies.sweep import sweep
 
     kinds = [k.strip() for k in args.kind.split(",") if k.strip()]
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
@@ -270,8 +270,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "sweep":
             return _sweep(args)
         if args.command == "report":
-            from aahp.claims import format_study
-            from aahp.sweep import read_sweep
+            from aahp.studies.claims import format_study
+            from aahp.studies.sweep import read_sweep
 
             print(format_study(read_sweep(args.runs), args.format), end="")
             return 0
@@ -283,7 +283,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"{sc.name}: {sc.description}".rstrip(": "))
             print(format_table(results, args.format, paper=paper), end="")
             if args.plot:
-                from aahp.plotting import plot_paths
+                from aahp.viz.plotting import plot_paths
 
                 _save(plot_paths(sc, results), args.plot)
         elif args.command == "run":
@@ -295,26 +295,26 @@ def main(argv: Sequence[str] | None = None) -> int:
             if res.reason:
                 print(f"  reason: {res.reason}")
             if args.plot or args.gif:
-                from aahp.plotting import animate, plot_paths
+                from aahp.viz.plotting import animate, plot_paths
 
                 if args.plot:
                     _save(plot_paths(sc, {res.method: res}), args.plot)
                 if args.gif:
                     print(f"wrote {animate(sc, res, args.gif)}")
         elif args.command == "plot":
-            from aahp import plotting
+            from aahp.viz import plotting
 
             if args.figure == "weights":
                 _save(plotting.plot_weight_sets(), args.out)
             elif args.figure == "study":
-                from aahp.sweep import read_sweep
+                from aahp.studies.sweep import read_sweep
 
                 if not args.runs:
                     print("aahp: error: 'plot study' needs the sweep directory: aahp plot study runs.parquet --out FILE", file=sys.stderr)
                     return 2
                 _save(plotting.plot_study(read_sweep(args.runs)), args.out)
             elif args.figure == "maps":
-                from aahp.random_maps import random_scenarios
+                from aahp.studies.random_maps import random_scenarios
 
                 scs = random_scenarios(args.kind, args.maps, args.seed)
                 fixed = any(sc.world.grid is not None for sc in scs)  # large real maps, short problems

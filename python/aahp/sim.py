@@ -20,11 +20,11 @@ from typing import Any, Iterable, Sequence
 import numpy as np
 
 from aahp import _aahp
-from aahp.crowd import CrowdStepper, crowd_metrics
-from aahp.planners import Planner, planner_from_name
-from aahp.navigator import Command, Navigator, _resolve
-from aahp.tracking import exact_discs
-from aahp.scenario import DEFAULTS, MAX_SCANS_PER_STEP, Scenario
+from aahp.worlds.crowd import CrowdStepper, crowd_metrics
+from aahp.nav.planners import Planner, planner_from_name
+from aahp.nav.navigator import Command, Navigator, _resolve
+from aahp.nav.tracking import exact_discs
+from aahp.worlds.scenario import DEFAULTS, MAX_SCANS_PER_STEP, Scenario
 
 #: Every episode ends with exactly one of these.
 OUTCOMES = ("reached", "stuck", "loop", "collision", "max_steps")

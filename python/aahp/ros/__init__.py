@@ -18,7 +18,7 @@ from pathlib import Path
 
 from aahp import _aahp
 from aahp.ros.params import PARAMS, Param, defaults, params_yaml, planner_params, robot_scenario
-from aahp.scenario import SCENARIO_NAMES, Scenario, load_scenario, scenario
+from aahp.worlds.scenario import SCENARIO_NAMES, Scenario, load_scenario, scenario
 
 #: The topics (SPEC sec. 10: a contract).
 TOPICS = {"scan": "/scan", "odom": "/odom", "goal": "/goal_pose", "map": "/map", "plan": "/plan",
@@ -41,7 +41,7 @@ def find_scenario(name: str) -> Scenario:
     ScenarioError
         For a name that is none of these.
     """
-    from aahp.random_maps import parse_name, random_scenario
+    from aahp.studies.random_maps import parse_name, random_scenario
 
     if name in SCENARIO_NAMES:
         return ros_scenario(scenario(name))

@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from aahp.navigator import LaserScan
-from aahp.world import World
+from aahp.nav.navigator import LaserScan
+from aahp.worlds.world import World
 
 
 def yaw_of(q: Any) -> float:

@@ -17,10 +17,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import aahp
-from aahp.planners import SHORTCUTS
-from aahp.random_maps import LIDAR_RANGE, ROBOT_RADII
-from aahp.scenario import PREDICT, RECOVERY, REPLAN, Scenario
-from aahp.world import World
+from aahp.nav.planners import SHORTCUTS
+from aahp.studies.random_maps import LIDAR_RANGE, ROBOT_RADII
+from aahp.worlds.scenario import PREDICT, RECOVERY, REPLAN, Scenario
+from aahp.worlds.world import World
 
 _F = {f.name: f.default for f in dataclasses.fields(Scenario)}
 

@@ -30,7 +30,7 @@ from sensor_msgs.msg import LaserScan  # type: ignore[import-untyped]
 from std_msgs.msg import String  # type: ignore[import-untyped]
 
 from aahp import _aahp
-from aahp.navigator import Command, Navigator
+from aahp.nav.navigator import Command, Navigator
 from aahp.ros import convert
 from aahp.ros.params import PARAMS, mapless_world, robot_scenario
 

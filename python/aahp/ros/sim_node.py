@@ -32,7 +32,7 @@ from std_msgs.msg import String  # type: ignore[import-untyped]
 
 from aahp import _aahp
 from aahp.ros.convert import occupancy, quaternion_of
-from aahp.scenario import Scenario
+from aahp.worlds.scenario import Scenario
 from aahp.sim import _Truth
 
 CONTACTS_TOPIC = "/aahp/contacts"

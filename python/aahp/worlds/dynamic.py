@@ -27,7 +27,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from aahp import _aahp
-from aahp.world import Circle, Obstacle, Polygon, Rect
+from aahp.worlds.world import Circle, Obstacle, Polygon, Rect
 
 MODES = ("pingpong", "loop")
 #: How a mover moves: along its waypoints in closed form, or reacting (:mod:`aahp.crowd`).

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from aahp import _aahp
-from aahp.crowd import _growth
+from aahp.worlds.crowd import _growth
 
 
 def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None) -> np.ndarray:
@@ -55,7 +55,7 @@ def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None) -> np.nd
         out.append((*row, _growth(scenario) if r else 0.0) if any(reactive) else row)
     rows = np.asarray(out, dtype=np.float64).reshape(-1, 6 if any(reactive) else 5)
     if scenario.predict == "orca" and any(reactive):
-        from aahp.crowd import orca_prediction  # people predicted by ORCA run forward
+        from aahp.worlds.crowd import orca_prediction  # people predicted by ORCA run forward
 
         return orca_prediction(scenario, t, dt, ms, rows)
     return rows

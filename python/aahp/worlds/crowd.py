@@ -35,8 +35,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from aahp import _aahp
-from aahp.dynamic import Mover, swept_contact
-from aahp.world import Circle
+from aahp.worlds.dynamic import Mover, swept_contact
+from aahp.worlds.world import Circle
 
 
 def _growth(scenario: Any) -> float:

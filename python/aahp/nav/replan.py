@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from aahp import _aahp
-from aahp.world import World
+from aahp.worlds.world import World
 
 
 class Replanner:

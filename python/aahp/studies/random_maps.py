@@ -51,8 +51,8 @@ from typing import Any, Callable, Iterator
 import numpy as np
 
 from aahp import _aahp
-from aahp.scenario import Scenario
-from aahp.world import Circle, Obstacle, Polygon, Rect, World
+from aahp.worlds.scenario import Scenario
+from aahp.worlds.world import Circle, Obstacle, Polygon, Rect, World
 
 __all__ = [
     "KINDS",
@@ -183,7 +183,7 @@ PAIR_DISTANCE = (5.0, 40.0)
 
 #: The maps shipped inside the package (``movingai/`` and ``rosmaps/``, each with a ``SOURCES.md``
 #: giving every file's source, licence and sha256): the default data directory.
-SHIPPED_DATA = Path(__file__).resolve().parent / "data"
+SHIPPED_DATA = Path(__file__).resolve().parents[1] / "data"
 
 
 def data_dir(path: str | os.PathLike[str] | None = None) -> Path:

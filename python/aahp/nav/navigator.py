@@ -32,10 +32,10 @@ from typing import Any
 import numpy as np
 
 from aahp import _aahp
-from aahp.planners import APF, Planner, planner_from_name
-from aahp.replan import grid_arg
-from aahp.scenario import MOTION, Scenario
-from aahp.tracking import scan_tolerance, wall_images
+from aahp.nav.planners import APF, Planner, planner_from_name
+from aahp.nav.replan import grid_arg
+from aahp.worlds.scenario import MOTION, Scenario
+from aahp.nav.tracking import scan_tolerance, wall_images
 
 STATUSES = ("driving", "recovering", "reached", "stuck")
 #: With unicycle kinematics the navigator decides again once the robot is within this fraction

@@ -27,10 +27,10 @@ from typing import TYPE_CHECKING, Any, ClassVar, Union
 import numpy as np
 
 from aahp import _aahp
-from aahp.ahp import full_weight_set, reduced_weight_set
+from aahp.nav.ahp import full_weight_set, reduced_weight_set
 
 if TYPE_CHECKING:
-    from aahp.scenario import Scenario
+    from aahp.worlds.scenario import Scenario
 
 #: The core's defaults (``aahp-core`` owns them; read through the binding).
 _D = _aahp.defaults()

@@ -21,10 +21,10 @@ from typing import Any
 import numpy as np
 
 from aahp import _aahp
-from aahp.dynamic import Mover
-from aahp.random_maps import _free_point, _reachable, _rosmap_problem, register_kind, scenario_name
-from aahp.scenario import Scenario, scenario
-from aahp.world import Circle, Obstacle, Polygon, Rect, World
+from aahp.worlds.dynamic import Mover
+from aahp.studies.random_maps import _free_point, _reachable, _rosmap_problem, register_kind, scenario_name
+from aahp.worlds.scenario import Scenario, scenario
+from aahp.worlds.world import Circle, Obstacle, Polygon, Rect, World
 
 #: Robot of the small-scale dynamic worlds: radius (m), lidar range (m), step (m).
 SMALL_ROBOT = (0.25, 3.5, 0.5)
@@ -282,7 +282,7 @@ def scenario_to_toml(sc: Scenario) -> str:
     """
     if sc.world.grid is not None:
         raise _aahp.ScenarioError("scenario_to_toml: a grid world is saved as its map file; use a [map] table")
-    from aahp.scenario import _SECTIONS
+    from aahp.worlds.scenario import _SECTIONS
 
     lines = [f"name = {_fmt(sc.name)}", f"description = {_fmt(sc.description)}",
              f"start = {_fmt(list(sc.start))}", f"goal = {_fmt(list(sc.goal))}", "", "[world]",

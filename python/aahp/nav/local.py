@@ -28,10 +28,10 @@ from typing import Any
 import numpy as np
 
 from aahp import _aahp
-from aahp.navigator import Navigator
-from aahp.planners import AAHP, Planner
-from aahp.scenario import DEFAULTS, Scenario
-from aahp.world import World
+from aahp.nav.navigator import Navigator
+from aahp.nav.planners import AAHP, Planner
+from aahp.worlds.scenario import DEFAULTS, Scenario
+from aahp.worlds.world import World
 
 _S = DEFAULTS["sensor"]
 
@@ -88,7 +88,7 @@ class LocalPlanner:
         scan_margin: float | None = None,
         goal_tolerance: float | None = None,
     ) -> None:
-        from aahp.scenario import _count, _non_negative, _positive, _tuple
+        from aahp.worlds.scenario import _count, _non_negative, _positive, _tuple
 
         self.planner = AAHP() if planner is None else planner
         if not isinstance(self.planner, Planner):
@@ -158,8 +158,8 @@ class LocalPlanner:
         Within ``goal_tolerance`` of the goal the next pose is the goal when the move there is
         clear; standing on the goal, it is ``pose`` itself.
         """
-        from aahp.scenario import _tuple, scan_margin_at
-        from aahp.world import _array, _real
+        from aahp.worlds.scenario import _tuple, scan_margin_at
+        from aahp.worlds.world import _array, _real
 
         x, y, th = _tuple("pose", pose, 3)
         r = _array(ranges, "ranges")

@@ -379,7 +379,7 @@ class World:
         >>> w.bounds, w.clearance((-0.5, -0.5)) == 0.0, w.clearance((-1.5, -0.5)) > 0.0
         ((-2.0, -1.0, 0.0, 0.0), True, True)
         """
-        from aahp import maps
+        from aahp.worlds import maps
 
         m = maps.read_ros_map(yaml_path)
         return cls.from_occupancy(m.occupancy, m.resolution, m.origin, unknown=unknown, lethal=lethal)
@@ -405,7 +405,7 @@ class World:
         >>> w.bounds, w.clearance((1.75, 0.25)) == 0.0
         ((1.0, 0.0, 2.0, 1.0), True)
         """
-        from aahp import maps
+        from aahp.worlds import maps
 
         res = _real(resolution, "resolution")
         o = _vec3(origin, "origin")
@@ -427,7 +427,7 @@ class World:
         the ``.scen`` cell ``(x, y)`` has its centre at ``((x + 0.5) c, (y + 0.5) c)``. The map
         therefore appears mirrored top-to-bottom when plotted with ``y`` up.
         """
-        from aahp import maps
+        from aahp.worlds import maps
 
         return cls.from_grid(maps.read_movingai(map_path), cell_size, (0.0, 0.0))
 
@@ -450,7 +450,7 @@ class World:
         free, anything between unknown (see ``unknown``). Image row ``y`` is map row
         ``h - 1 - y``: the picture appears upright with ``y`` up.
         """
-        from aahp import maps
+        from aahp.worlds import maps
 
         occ = maps.read_occupancy_image(
             path, negate=negate, occupied_thresh=occupied_thresh, free_thresh=free_thresh

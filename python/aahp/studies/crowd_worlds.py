@@ -41,10 +41,10 @@ from typing import Any
 import numpy as np
 
 from aahp import _aahp
-from aahp.dynamic import Mover
-from aahp.random_maps import _free_point, _rosmap_problem, register_kind, scenario_name
-from aahp.scenario import Scenario
-from aahp.world import Circle, World
+from aahp.worlds.dynamic import Mover
+from aahp.studies.random_maps import _free_point, _rosmap_problem, register_kind, scenario_name
+from aahp.worlds.scenario import Scenario
+from aahp.worlds.world import Circle, World
 
 #: CrowdNav's ``[sim]`` and ``[humans]``/``[robot]`` values (``crowd_nav/configs/env.config``).
 CIRCLE_RADIUS = 4.0
@@ -269,7 +269,7 @@ def crowd_planner() -> Any:
     >>> crowd_planner().global_weights
     (0.9, 0.05, 0.05)
     """
-    from aahp.planners import AAHP
+    from aahp.nav.planners import AAHP
 
     return AAHP(global_weights=(0.9, 0.05, 0.05), name="AAHP (crowd weights)")
 

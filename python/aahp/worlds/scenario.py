@@ -25,7 +25,7 @@ from typing import Any, cast
 import numpy as np
 
 from aahp import _aahp
-from aahp.world import Circle, Polygon, Rect, World
+from aahp.worlds.world import Circle, Polygon, Rect, World
 
 SCENARIO_NAMES = ("four_obstacles", "nine_obstacles", "factory", "factory_workers", "corridor_crossing")
 
@@ -573,7 +573,7 @@ def _obstacles(name: str, v: Any) -> tuple[Any, ...]:
 
 
 def _movers(v: Any) -> tuple[Any, ...]:
-    from aahp.dynamic import Mover
+    from aahp.worlds.dynamic import Mover
 
     try:
         items = tuple(v)
@@ -705,7 +705,7 @@ def scenario_from_dict(data: dict[str, Any], source: str = "<dict>") -> Scenario
         if not isinstance(ud, dict) or set(ud) - {"rects", "circles", "polygons"}:
             raise _aahp.ScenarioError(f"{where}unknown: expected a table of rects, circles, polygons")
         unknown = _shapes(ud, f"{where}unknown: ")
-    from aahp.dynamic import movers_from_dicts
+    from aahp.worlds.dynamic import movers_from_dicts
 
     movers = movers_from_dicts(data.get("movers", []), source) if "movers" in data else ()
     kwargs: dict[str, Any] = {}

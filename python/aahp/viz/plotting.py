@@ -21,13 +21,13 @@ from typing import TYPE_CHECKING, Any, Mapping
 
 import numpy as np
 
-from aahp.ahp import full_weight_set, reduced_weight_set
+from aahp.nav.ahp import full_weight_set, reduced_weight_set
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from aahp.scenario import Scenario
+    from aahp.worlds.scenario import Scenario
     from aahp.sim import Decision, Result
 
 _COLORS = {
@@ -63,7 +63,7 @@ def draw_world(ax: Axes, scenario: Scenario) -> None:
     from matplotlib.patches import Polygon as MPolygon
     from matplotlib.patches import Rectangle
 
-    from aahp.world import Circle, Polygon, Rect
+    from aahp.worlds.world import Circle, Polygon, Rect
 
     world = scenario.world
     (ox, oy), (w, h) = world.origin, world.size
@@ -106,7 +106,7 @@ def _patch(shape: Any, **style: Any) -> Any:
     from matplotlib.patches import Polygon as MPolygon
     from matplotlib.patches import Rectangle
 
-    from aahp.world import Circle, Rect
+    from aahp.worlds.world import Circle, Rect
 
     if isinstance(shape, Rect):
         return Rectangle((shape.x0, shape.y0), shape.x1 - shape.x0, shape.y1 - shape.y0, **style)
@@ -362,7 +362,7 @@ def plot_study(df: Any, title: str | None = None) -> Figure:
     """
     plt = _plt()
     fig, axes = plt.subplots(1, 3, figsize=(17, 5.2))
-    from aahp.claims import planner_order
+    from aahp.studies.claims import planner_order
 
     planners = planner_order(df)
     kinds = list(dict.fromkeys(df["kind"]))

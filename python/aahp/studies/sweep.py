@@ -56,11 +56,11 @@ from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence, Union
 import numpy as np
 
 from aahp import _aahp
-from aahp.planners import Planner, paper_planners, planner_from_name
-from aahp.random_maps import parse_name
-from aahp.scenario import Scenario
+from aahp.nav.planners import Planner, paper_planners, planner_from_name
+from aahp.studies.random_maps import parse_name
+from aahp.worlds.scenario import Scenario
 from aahp.sim import Result, simulate
-from aahp.world import Circle, Polygon, Rect, World
+from aahp.worlds.world import Circle, Polygon, Rect, World
 
 if TYPE_CHECKING:
     import pandas as pd
