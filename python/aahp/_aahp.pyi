@@ -282,7 +282,12 @@ def motion_defaults() -> dict[str, float]:
 
 # ---- planner ----------------------------------------------------------------------------------
 
-_SensorArgs = tuple[float, float, float, float, float, int, int, int, str, str]
+# (robot_radius, range, step, fov, lidar_fov, n_candidates, n_rays, lidar_rays, feasibility,
+# safety_ratio[, dwell_go_on]): the last field is optional (default: the core's).
+_SensorArgs = (
+    tuple[float, float, float, float, float, int, int, int, str, str]
+    | tuple[float, float, float, float, float, int, int, int, str, str, bool]
+)
 _Flat = tuple[str, list[float]]
 
 def defaults() -> dict[str, dict[str, Any]]:

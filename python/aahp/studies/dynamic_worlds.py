@@ -82,7 +82,7 @@ def corridor_crossing(seed: int = 0, n_workers: int | None = None, n_boxes: int 
                 # (its disc within 5 cm of it) is drawn again. Before 2026-12-20 it was not, and
                 # in 84 of 200 worlds a walker stepped out of a box the robot could not see into.
                 (ax, ay), (bx, by) = (x, y0), m.waypoints[0]
-                if all(_segment_rect_distance((ax, ay), (bx, by), b) > rad + 0.05 for b in boxes):
+                if all(_segment_rect_distance((ax, ay), (bx, by), b) > rad + 0.05 for b in boxes if isinstance(b, Rect)):
                     break
             movers.append(m)
         try:
