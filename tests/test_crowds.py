@@ -161,6 +161,35 @@ def test_orca_robot_collides_with_humans_who_do_not_see_it():
     assert sum(r.success for r in vis) >= 18
 
 
+def test_orca_robot_takes_one_agent_per_human_whatever_the_prediction():
+    # The crowd kinds predict with ORCA run forward (two discs a human for the planners); ORCA as
+    # the robot's policy takes each human as it moves now: the kind's default and "auto" give
+    # the same episode, and the policy is handed 5 agents for 5 humans.
+    handed = []
+    orca = aahp.ORCA()
+    for s in range(3):
+        sc = circle_crossing(s)
+        assert sc.predict == "orca"
+        a = aahp.simulate(sc, orca)
+        b = aahp.simulate(dataclasses.replace(sc, predict="auto"), orca)
+        assert a.outcome == b.outcome and np.array_equal(a.path, b.path)
+    from aahp.nav import navigator as navmod
+
+    step = navmod._PolicyNavigator.tick
+
+    def spy(self, *args, **kw):
+        if kw.get("movers") is not None:
+            handed.append(len(kw["movers"]))
+        return step(self, *args, **kw)
+
+    navmod._PolicyNavigator.tick = spy
+    try:
+        aahp.simulate(circle_crossing(0), orca, max_steps=5)
+    finally:
+        navmod._PolicyNavigator.tick = step
+    assert handed and set(handed) == {5}, handed
+
+
 def test_orca_robot_needs_world_sensing():
     with pytest.raises(aahp.InvalidValueError, match="world"):
         aahp.simulate(circle_crossing(0, sensing="scan"), "orca")

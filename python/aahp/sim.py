@@ -312,6 +312,10 @@ class _Host:
         self.inc = self.fov / (self.rays - 1) if self.rays > 1 else 0.0
         self.scan_only = sc.sensing == "scan"
         self.exact_movers = sc.predict in ("auto", "linear", "orca") and not self.scan_only and bool(sc.movers)
+        # ORCA as the robot's policy avoids the humans as they move now, one agent each (with
+        # ``predict="orca"`` the planners get ORCA's prediction run forward, and the discs at the
+        # current velocity beside it: two discs a human).
+        self.rollout = not nav.is_policy
         self.unicycle = sc.kinematics == "unicycle"
         self.dt = nav.step_time if not self.unicycle else nav.period
         # Jump: the lidar's scans between two decisions (at scan_rate) feed the tracker too.
@@ -349,7 +353,7 @@ class _Host:
             )
         if nav.remembers and (not self.unicycle or tick % self.scan_every == 0):
             nav.perceive(t, pose, self.lidar(pose), self.fov)
-        discs = nav.imaged(exact_discs(sc, t, nav.step_time, self.movers)) if self.exact_movers else None
+        discs = nav.imaged(exact_discs(sc, t, nav.step_time, self.movers, self.rollout)) if self.exact_movers else None
         if self.scene is not None:
             return nav._tick(t, pose, vel, scene=self.scene, movers=discs)
         return nav._tick(t, pose, vel, exact=True, movers=discs)

@@ -237,6 +237,12 @@ class Navigator:
         return int(getattr(self._core, "replans", 0))
 
     @property
+    def is_policy(self) -> bool:
+        """Whether the planner is a policy with a decision core of its own (``aahp.ORCA``), which
+        takes the movers as they move now rather than the planners' predictions."""
+        return isinstance(self._core, _PolicyNavigator)
+
+    @property
     def perceived(self) -> np.ndarray:
         """The moving discs ``(k, 6)`` (``cx, cy, vx, vy, radius, growth``) that the last scan's
         perception gave the planner: the tracked movers that are not static, and their wall

@@ -39,10 +39,13 @@ from aahp import _aahp
 from aahp.worlds.crowd import _growth
 
 
-def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None) -> np.ndarray:
+def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None, rollout: bool = True) -> np.ndarray:
     """The scenario's movers (or ``movers``, the episode's: reactive ones as their simulated
     tracks, which continue at their current velocity past the present) as discs moving over
-    ``[t, t + dt]`` (world sensing)."""
+    ``[t, t + dt]`` (world sensing). With ``predict="orca"`` and ``rollout`` (the default) the
+    reactive movers' discs are ORCA's prediction run forward, plus their discs at the current
+    velocity (:func:`aahp.worlds.crowd.orca_prediction`); ``rollout=False`` gives one disc per
+    mover as it moves now (what ORCA as the robot's policy takes)."""
     ms = list(scenario.movers if movers is None else movers)
     # A reactive mover may change course (it gives way to others): its disc grows at
     # ``track_growth`` m/s over the prediction, as a tracked one's; a route is known exactly.
@@ -54,7 +57,7 @@ def exact_discs(scenario: Any, t: float, dt: float, movers: Any = None) -> np.nd
         row = (c0[0], c0[1], v[0], v[1], m.bounding_radius)
         out.append((*row, _growth(scenario) if r else 0.0) if any(reactive) else row)
     rows = np.asarray(out, dtype=np.float64).reshape(-1, 6 if any(reactive) else 5)
-    if scenario.predict == "orca" and any(reactive):
+    if rollout and scenario.predict == "orca" and any(reactive):
         from aahp.worlds.crowd import orca_prediction  # people predicted by ORCA run forward
 
         return orca_prediction(scenario, t, dt, ms, rows)
