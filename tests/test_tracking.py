@@ -76,7 +76,9 @@ def test_two_walkers_passing_close_keep_their_own_tracks() -> None:
 def test_a_box_the_map_does_not_know_stops_being_tracked_once_it_has_settled() -> None:
     w = aahp.World(size=(20.0, 20.0))
     t = _tracker(w)
-    box = aahp.Rect(5.0, 9.6, 5.6, 10.4)  # walker-sized (a larger box is structure: never tracked)
+    # Walker-sized, its face (0.36 m) shorter than ``flat_run``: a larger box, or a longer face,
+    # is structure, never tracked.
+    box = aahp.Rect(5.0, 9.82, 5.3, 10.18)
     counts, discs = [], []
     pose = (2.0, 10.0, 0.0)  # the robot waits in front of it
     for k in range(26):

@@ -599,3 +599,46 @@ fn an_unmapped_wall_is_structure_not_a_mover() {
         "without the bound the wall is a moving disc"
     );
 }
+
+/// `unknown_boxes` (benches/python/unknown_boxes.py) in miniature: the robot drives past the end
+/// face of a box the map does not know (0.8 m wide). The visible part of the face changes as it
+/// passes, and its circle fit slid along it: a "moving" disc coming at the robot (67 of 100
+/// development worlds ended stuck). A straight run of at least `flat_run` is structure: no
+/// track, no disc; with the test off the face is tracked again (the bug this guards). A walker's
+/// arc of the same width is no straight run.
+#[test]
+fn a_box_face_is_structure_not_a_mover() {
+    let map = World::new([12.0, 8.0], &[]).unwrap();
+    let face = Obstacle::Rect {
+        min: [6.0, 3.6],
+        max: [7.5, 4.4],
+    };
+    let truth = World::new([12.0, 8.0], &[face]).unwrap();
+    let lidar = Lidar::spread(TAU * 359.0 / 360.0, 360, 3.5);
+    let run = |config: TrackerConfig| {
+        let mut p = Perception::new(config, lidar).unwrap();
+        let mut discs = 0;
+        for k in 0..16 {
+            // Up past the face at x = 6 (seen end on from x = 4.5), 0.1 m a scan.
+            let pose = Pose2::new(4.5, 2.6 + 0.1 * k as f64, FRAC_PI_2);
+            discs += p
+                .update(&map, pose, &scan(&truth, pose, &lidar), 0.1 * k as f64)
+                .unwrap()
+                .len();
+        }
+        discs
+    };
+    assert_eq!(run(TrackerConfig::default()), 0);
+    let off = TrackerConfig {
+        flat_run: 0.0,
+        ..TrackerConfig::default()
+    };
+    assert!(run(off) > 0, "with the test off the face is tracked");
+    // A 0.3 m walker's arc, as a 360-ray scan sees it from 2 m: no straight run of 0.4 m.
+    let walker = World::new([12.0, 8.0], &[circle(6.5, 4.0, 0.3)]).unwrap();
+    let pose = Pose2::new(4.5, 4.0, 0.0);
+    let hits = ScanHits::new(&map, pose, &lidar, &scan(&walker, pose, &lidar)).unwrap();
+    let (_, pts) = hits.unexplained(0.1).unwrap();
+    assert!(pts.len() >= 8, "{}", pts.len());
+    assert!(super::tracker::straight_run(&pts, 0.03) < 0.2);
+}

@@ -118,6 +118,15 @@ pub struct TrackerConfig {
     /// 0.6: 46), corridors 5000-5099 95/4 -> 96/4 reached/collided, ROS-map walkers 0-99 79/20 ->
     /// 79/20; 0.5 loses walkers (corridors 88/12). With `moved_chi2`, unknown boxes 24 of 60.
     pub max_radius: f64,
+    /// A cluster with a straight run at least this long (m) is structure too, whatever its
+    /// radius: a box's face or a wall's end, not a person (a walker's hits lie on an arc: over
+    /// 0.4 m a 0.3 m circle leaves its chord by 7.6 cm). Its circle fit slid along the face as
+    /// the robot passed, and the filter read that as motion: unknown boxes 0-99, 33 of 100
+    /// reached (67 stuck before "moving" faces). Default 0.4; 0 switches the test off.
+    pub flat_run: f64,
+    /// How far (m) the hits of a straight run may lie from its chord ([`TrackerConfig::flat_run`]).
+    /// Default 0.03 (a simulated lidar is exact; a real one's range noise is 1-3 cm).
+    pub flat_tol: f64,
 }
 
 impl Default for TrackerConfig {
@@ -144,13 +153,15 @@ impl Default for TrackerConfig {
             min_points: 3,
             tolerance: 0.1,
             max_radius: 0.75,
+            flat_run: 0.4,
+            flat_tol: 0.03,
         }
     }
 }
 
 impl TrackerConfig {
     /// The names of the numeric parameters [`TrackerConfig::set`] knows (`growth` among them).
-    pub const NAMES: [&'static str; 21] = [
+    pub const NAMES: [&'static str; 23] = [
         "link",
         "pad",
         "growth",
@@ -172,6 +183,8 @@ impl TrackerConfig {
         "min_points",
         "tolerance",
         "max_radius",
+        "flat_run",
+        "flat_tol",
     ];
 
     /// Set one parameter by name (`growth` sets the constant growth; NaN: from the covariance).
@@ -224,6 +237,8 @@ impl TrackerConfig {
             "min_speed" => &mut self.min_speed,
             "tolerance" => &mut self.tolerance,
             "max_radius" => &mut self.max_radius,
+            "flat_run" => &mut self.flat_run,
+            "flat_tol" => &mut self.flat_tol,
             other => {
                 return Err(Error::UnknownMethod(format!(
                     "unknown tracker parameter {other:?} (known: {})",
@@ -259,6 +274,8 @@ impl TrackerConfig {
             "min_points" => self.min_points as f64,
             "tolerance" => self.tolerance,
             "max_radius" => self.max_radius,
+            "flat_run" => self.flat_run,
+            "flat_tol" => self.flat_tol,
             _ => return None,
         })
     }
@@ -674,7 +691,8 @@ impl Perception {
         let mut structure = vec![false; pts.len()];
         for g in groups(&idx, &pts, c.link, &self.lidar) {
             let cl: Vec<[f64; 2]> = g.iter().map(|&k| pts[k]).collect();
-            if cl.len() >= c.min_points.max(1) && measure(&cl, o).radius > c.max_radius {
+            let big = cl.len() >= c.min_points.max(1) && measure(&cl, o).radius > c.max_radius;
+            if big || (c.flat_run > 0.0 && straight_run(&cl, c.flat_tol) >= c.flat_run) {
                 for k in g {
                     structure[k] = true;
                 }
@@ -752,6 +770,45 @@ fn groups(idx: &[usize], pts: &[[f64; 2]], link: f64, lidar: &Lidar) -> Vec<Vec<
         out[0] = last;
     }
     out
+}
+
+/// The longest chord (m) of the Douglas-Peucker polyline of `pts` (in ray order) with tolerance
+/// `tol`: every hit between a chord's ends lies within `tol` of it. A box's face seen by the
+/// scan is one long chord, its corner two; a walker's arc splits into short ones.
+pub(super) fn straight_run(pts: &[[f64; 2]], tol: f64) -> f64 {
+    if pts.len() < 3 {
+        return 0.0;
+    }
+    let mut longest: f64 = 0.0;
+    let mut stack = vec![(0usize, pts.len() - 1)];
+    while let Some((i, j)) = stack.pop() {
+        let (a, b) = (pts[i], pts[j]);
+        let ab = [b[0] - a[0], b[1] - a[1]];
+        let len = ab[0].hypot(ab[1]);
+        // The hit farthest from the chord (from `a` when the chord is a point).
+        let (mut far, mut at) = (0.0_f64, i);
+        for (k, p) in pts.iter().enumerate().take(j).skip(i + 1) {
+            let d = if len > 0.0 {
+                ((p[0] - a[0]) * ab[1] - (p[1] - a[1]) * ab[0]).abs() / len
+            } else {
+                dist(*p, a)
+            };
+            if d > far {
+                far = d;
+                at = k;
+            }
+        }
+        if far <= tol {
+            // Three hits at least make a run (two give any line).
+            if j >= i + 2 {
+                longest = longest.max(len);
+            }
+        } else {
+            stack.push((i, at));
+            stack.push((at, j));
+        }
+    }
+    longest
 }
 
 /// A cluster's centre and radius, seen from `o`.
