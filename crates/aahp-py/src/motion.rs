@@ -27,6 +27,7 @@ pub(crate) fn track_config(track: (f64, f64)) -> TrackConfig {
         rotate_threshold: track.0,
         rotate_gain: track.1,
         approach: true,
+        ..TrackConfig::default()
     }
 }
 
@@ -113,6 +114,7 @@ fn defaults_py(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("control_rate", 1.0 / l.period)?;
     d.set_item("rotate_threshold", t.rotate_threshold)?;
     d.set_item("rotate_gain", t.rotate_gain)?;
+    d.set_item("lookahead", t.lookahead)?;
     Ok(d)
 }
 

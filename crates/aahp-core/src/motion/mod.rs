@@ -13,7 +13,9 @@
 //! - [`integrate`]: the exact pose after holding `(v, w)` for `dt` (a circular arc);
 //! - [`track`]: the tracking law from a pose to a point (a regulated pure pursuit, Coulter 1992
 //!   with the rotate-in-place and approach-speed rules of Nav2's regulated pure pursuit,
-//!   Macenski et al. 2023), giving the `(v, w)` that [`limit`] then bounds.
+//!   Macenski et al. 2023), giving the `(v, w)` that [`limit`] then bounds;
+//! - [`carrot`]: the point to steer at to follow a segment (the chord a planner checked)
+//!   rather than any arc to its end ([`TrackConfig::lookahead`]).
 //!
 //! The robot drives forward only (`v >= 0`), as AAHP's candidates and DWA's window assume.
 
@@ -169,15 +171,22 @@ pub struct TrackConfig {
     /// Distance (m) from the end of the route within which the speed is capped so that the base
     /// can stop on it: `v <= sqrt(2 a d)`.
     pub approach: bool,
+    /// Lookahead (m) along the chord to the chosen point ([`carrot`]): the base follows the
+    /// segment the planner checked, from where it decided to the point, instead of any arc to
+    /// the point's end. `0` drives to the point itself (the arc of pure pursuit, which leaves the
+    /// chord by up to `L tan(alpha / 2) / 2`).
+    pub lookahead: f64,
 }
 
 impl Default for TrackConfig {
-    /// 45 degrees to turn in place, a yaw gain of 4 /s, approach regulation on.
+    /// 45 degrees to turn in place, a yaw gain of 4 /s, approach regulation on, a lookahead of
+    /// 0.5 m along the chord (Nav2's regulated pure pursuit: 0.3-0.9 m).
     fn default() -> Self {
         Self {
             rotate_threshold: std::f64::consts::FRAC_PI_4,
             rotate_gain: 4.0,
             approach: true,
+            lookahead: 0.5,
         }
     }
 }
@@ -195,6 +204,12 @@ impl TrackConfig {
             return Err(Error::InvalidValue(format!(
                 "rotate_gain must be finite and > 0, got {}",
                 self.rotate_gain
+            )));
+        }
+        if !(self.lookahead.is_finite() && self.lookahead >= 0.0) {
+            return Err(Error::InvalidValue(format!(
+                "lookahead must be finite and >= 0, got {}",
+                self.lookahead
             )));
         }
         Ok(())
@@ -249,6 +264,32 @@ pub fn track(
         v = v.min((2.0 * l.max_accel * stop_in.max(0.0)).sqrt());
     }
     Twist { v, w: v * kappa }
+}
+
+/// The point to steer at when following the segment `from`-`to` from `at`: `lookahead` beyond
+/// the foot of `at` on the segment, never past `to` (pure pursuit on a one-segment path). A
+/// zero lookahead, or a segment shorter than a millimetre, gives `to`.
+///
+/// # Example
+/// ```
+/// use aahp_core::motion::carrot;
+/// // Half a metre off the chord's start: the carrot is 0.5 m along the chord.
+/// let c = carrot([0.0, 0.0], [2.0, 0.0], [0.0, 0.5], 0.5);
+/// assert!((c[0] - 0.5).abs() < 1e-12 && c[1] == 0.0);
+/// assert_eq!(carrot([0.0, 0.0], [2.0, 0.0], [1.8, 0.0], 0.5), [2.0, 0.0]);
+/// ```
+pub fn carrot(from: [f64; 2], to: [f64; 2], at: [f64; 2], lookahead: f64) -> [f64; 2] {
+    let (dx, dy) = (to[0] - from[0], to[1] - from[1]);
+    let len = dx.hypot(dy);
+    if !(lookahead > 0.0 && len >= 1e-3) {
+        return to;
+    }
+    let s = ((at[0] - from[0]) * dx + (at[1] - from[1]) * dy) / len;
+    let u = ((s.max(0.0) + lookahead) / len).min(1.0);
+    if u >= 1.0 {
+        return to;
+    }
+    [from[0] + u * dx, from[1] + u * dy]
 }
 
 /// One control period of a base driving to `target`: the tracking law ([`track`]), bounded by
@@ -438,6 +479,46 @@ mod tests {
             &TrackConfig::default(),
         );
         assert_eq!(behind.v, 0.0);
+    }
+
+    #[test]
+    fn following_the_chord_stays_nearer_it_than_the_arc_to_its_end() {
+        // The chord from (0, 0) to (1.4, 0), the base driving at 0.6 m/s heading 40 degrees
+        // off it: the largest distance from the chord, with the carrot and with the point.
+        let l = UnicycleLimits::default();
+        let (a, b) = ([0.0, 0.0], [1.4, 0.0]);
+        let off = |lookahead: f64| {
+            let cfg = TrackConfig {
+                lookahead,
+                ..TrackConfig::default()
+            };
+            let mut pose = Pose2::new(0.0, 0.0, 40f64.to_radians());
+            let mut vel = Twist::new(0.6, 0.0);
+            let mut worst: f64 = 0.0;
+            for _ in 0..200 {
+                let at = [pose.x, pose.y];
+                let stop_in = (b[0] - at[0]).hypot(b[1] - at[1]);
+                let aim = carrot(a, b, at, cfg.lookahead);
+                let (c, next) = drive(pose, vel, aim, stop_in, &l, &cfg).unwrap();
+                pose = next;
+                vel = c;
+                worst = worst.max(pose.y.abs());
+            }
+            assert!(
+                (pose.x - b[0]).hypot(pose.y - b[1]) < 0.05,
+                "arrived: {pose:?}"
+            );
+            worst
+        };
+        let (chord, arc) = (off(0.5), off(0.0));
+        assert!(chord < arc, "chord {chord}, arc {arc}");
+        assert_eq!(TrackConfig::default().lookahead, 0.5);
+        assert!(TrackConfig {
+            lookahead: -1.0,
+            ..TrackConfig::default()
+        }
+        .validate()
+        .is_err());
     }
 
     #[test]

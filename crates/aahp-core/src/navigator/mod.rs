@@ -9,13 +9,20 @@
 //!    exact world or from the latest scan, with the moving discs it is given;
 //! 3. **recovery** (`rotate`): the best move all round, then the evasive move away from moving
 //!    discs (AHP family and DWA; APF has no field of view), then turns in place of
-//!    `recovery_turn`, at most `recovery_turns` in a row; then `Stuck` with a reason;
+//!    `recovery_turn`, at most `recovery_turns` in a row; with [`Kinematics::Unicycle`] then a
+//!    **retreat** to where the robot has been (within a step back along its trail, turned round
+//!    and driven forward, and decided again from there); then `Stuck` with a reason. A unicycle
+//!    that is driving and finds no forward move keeps the point it drives to while the way to it
+//!    is open (the moves all round are for a base with no way on);
 //! 4. **controller**: with [`Kinematics::Jump`] (the paper) the command is the chosen pose
-//!    itself; with [`Kinematics::Unicycle`] the tracking law of [`crate::motion`] drives to the
-//!    chosen point with `(v, w)` within the limits, a new decision is taken once the robot is
-//!    within `redecide` of it (or after two steps' time), and a **collision guard** brakes when
-//!    the commanded arc, held until the base could stop, would bring the robot's disc within its
-//!    radius of what it knows (the chord the planner checked and the arc the base drives differ).
+//!    itself; with [`Kinematics::Unicycle`] the tracking law of [`crate::motion`] drives along
+//!    the chord the planner checked, from where it decided to the chosen point (a carrot
+//!    [`TrackConfig::lookahead`] ahead on it, [`motion::carrot`]), with `(v, w)` within the
+//!    limits; a new decision is taken once the robot is within `redecide` of the point (or after
+//!    two steps' time, or at every scan among moving discs), and a **collision guard** brakes
+//!    when the commanded arc, held until the base could stop, would bring the robot's disc
+//!    within its radius of what it knows (the chord the planner checked and the arc the base
+//!    drives differ).
 //!
 //! Before them, with [`Navigator::set_senses`], **perception and memory** ([`senses`]): each scan
 //! feeds the tracker of moving obstacles (its moving discs join the planner's) and the memory of
@@ -217,6 +224,12 @@ pub struct Navigator {
     goal: [f64; 2],
     /// The point being driven to (unicycle), or `None`.
     target: Option<[f64; 2]>,
+    /// Where the robot stood when it chose `target`: the controller follows the chord from
+    /// there ([`motion::carrot`]).
+    origin: Option<[f64; 2]>,
+    /// Unicycle: where the robot has been, newest last, points `TRAIL_SPACING` apart, at most
+    /// `TRAIL_POINTS` (the retreat of the recovery, [`Navigator::retreat`]).
+    trail: Vec<[f64; 2]>,
     /// The heading being turned to in place (unicycle recovery), or `None`.
     heading: Option<f64>,
     /// DWA under unicycle kinematics: the window's chosen velocity, commanded until the next.
@@ -261,6 +274,10 @@ fn check_tick_time(t: f64, last: Option<f64>) -> Result<()> {
 const GUARD_SPACING: f64 = 0.25;
 /// Clearance (m) the guard keeps beyond the robot radius in the exact world.
 const GUARD_PAD: f64 = 1e-3;
+/// Spacing (m) of the points of the robot's trail (unicycle).
+pub const TRAIL_SPACING: f64 = 0.1;
+/// Points of the trail kept (the newest).
+pub const TRAIL_POINTS: usize = 64;
 /// Distance (m) beyond what the base can drive between two ticks that counts as a pose jump.
 pub const POSE_JUMP: f64 = 0.5;
 
@@ -290,6 +307,8 @@ impl Navigator {
             cfg,
             goal,
             target: None,
+            origin: None,
+            trail: Vec::new(),
             heading: None,
             velocity_command: None,
             turns: 0,
@@ -464,6 +483,8 @@ impl Navigator {
     pub fn reset(&mut self) {
         self.planner.reset();
         self.target = None;
+        self.origin = None;
+        self.trail.clear();
         self.heading = None;
         self.velocity_command = None;
         self.turns = 0;
@@ -519,6 +540,7 @@ impl Navigator {
             // from the old pose no longer holds. The safe command, and a new decision next.
             self.target = None;
             self.heading = None;
+            self.trail.clear();
             self.last_decision = f64::NEG_INFINITY;
             return Ok(Command {
                 reason: format!(
@@ -593,6 +615,7 @@ impl Navigator {
         pose: Pose2,
         view: &View<'_, S>,
         movers: &[MovingDisc],
+        recover: bool,
     ) -> Result<(Step, bool)> {
         if let Kinematics::Unicycle {
             tracking_margin, ..
@@ -607,7 +630,7 @@ impl Navigator {
         }
         let step = self.step_mode(pose, view, movers, ScanMode::Forward)?;
         let is_apf = matches!(self.planner.method(), Method::Apf(_));
-        if step.status == StepStatus::Moved || !self.cfg.rotate || is_apf {
+        if step.status == StepStatus::Moved || !self.cfg.rotate || is_apf || !recover {
             return Ok((step, false));
         }
         let modes: &[ScanMode] = if movers.is_empty() {
@@ -701,7 +724,7 @@ impl Navigator {
             let to = Pose2::new(self.goal[0], self.goal[1], th);
             return Ok(jump(to, NavStatus::Driving, false));
         }
-        let (step, recovered) = self.decide(pose, &view, movers)?;
+        let (step, recovered) = self.decide(pose, &view, movers, true)?;
         self.last_step = Some(step);
         if step.status == StepStatus::Moved {
             self.turns = 0;
@@ -775,6 +798,16 @@ impl Navigator {
         redecide: f64,
     ) -> Result<Command> {
         let p = [pose.x, pose.y];
+        if self
+            .trail
+            .last()
+            .is_none_or(|q| (q[0] - p[0]).hypot(q[1] - p[1]) >= TRAIL_SPACING)
+        {
+            if self.trail.len() >= TRAIL_POINTS {
+                self.trail.remove(0);
+            }
+            self.trail.push(p);
+        }
         let dg = (self.goal[0] - p[0]).hypot(self.goal[1] - p[1]);
         if dg <= self.cfg.arrive && velocity.v <= limits.max_accel * limits.period + 1e-12 {
             self.target = None;
@@ -786,12 +819,12 @@ impl Navigator {
             .is_none_or(|q| (q[0] - p[0]).hypot(q[1] - p[1]) <= redecide);
         // DWA lives in velocity space: it chooses a new (v, w) at every scan.
         let dwa = matches!(self.planner.method(), Method::Dwa(_));
+        let fresh = !matches!(view, View::Nothing);
         // Among moving discs it decides at every scan: a walker does not wait for the carrot.
         let due = dwa
             || !movers.is_empty()
             || near_target
             || t - self.last_decision >= 2.0 * self.cfg.horizon[0];
-        let fresh = !matches!(view, View::Nothing);
         let mut decided = false;
         if fresh && due {
             self.last_decision = t;
@@ -799,6 +832,7 @@ impl Navigator {
             let duration = dg / limits.max_speed;
             if dg <= self.cfg.goal_tolerance && self.goal_clear(&view, pose, movers, duration) {
                 self.target = Some(self.goal);
+                self.origin = Some(p);
                 self.heading = None;
                 self.velocity_command = None;
                 self.recovering = false;
@@ -807,15 +841,26 @@ impl Navigator {
                     self.planner
                         .set_measured_velocity(pose, velocity.v, velocity.w);
                 }
-                let (step, recovered) = self.decide(pose, &view, movers)?;
+                // A point whose way is still open is kept when no forward move is found: the
+                // recovery's moves all round (behind a base that is driving) wait for a base
+                // that has no way on. (DWA brakes first, as before: its window is the move.)
+                let keep = !dwa
+                    && velocity.v > 0.0
+                    && self
+                        .target
+                        .is_some_and(|q| self.way_clear(&view, pose, q, movers, limits));
+                let (step, recovered) = self.decide(pose, &view, movers, !keep)?;
                 self.last_step = Some(step);
-                if step.status == StepStatus::Moved {
+                if keep && step.status != StepStatus::Moved {
+                    // Driving on to the point chosen before.
+                } else if step.status == StepStatus::Moved {
                     self.turns = 0;
                     if recovered {
                         self.recoveries += 1;
                     }
                     self.recovering = recovered;
                     self.target = Some([step.pose.x, step.pose.y]);
+                    self.origin = Some(p);
                     self.heading = None;
                     self.velocity_command = match (dwa, recovered, self.planner.dwa_state()) {
                         (true, false, Some(d)) => Some(Twist::new(d.velocity[0], d.velocity[1])),
@@ -836,6 +881,17 @@ impl Navigator {
                     }
                     self.recovering = true;
                     self.target = None;
+                } else if let Some(q) = self.cfg.rotate.then(|| self.retreat(&view, pose)).flatten()
+                {
+                    // No move all round: back the way it came (turned round, forward), and
+                    // decide again from there.
+                    self.recoveries += 1;
+                    self.turns = 0;
+                    self.recovering = true;
+                    self.target = Some(q);
+                    self.origin = Some(p);
+                    self.heading = None;
+                    self.velocity_command = None;
                 } else {
                     let reason = self.stuck_reason(pose);
                     return Ok(self.brake(velocity, limits, NavStatus::Stuck, reason));
@@ -847,21 +903,25 @@ impl Navigator {
         } else {
             NavStatus::Driving
         };
-        let (mut c, local_goal) = if let Some(h) = self.heading {
+        let (mut c, local_goal, aim) = if let Some(h) = self.heading {
             let (c, end) = motion::turn(pose, velocity, h, limits, track)?;
             if wrap_angle(h - end.theta).abs() < 1e-3 {
                 self.heading = None;
             }
-            (c, None)
+            (c, None, None)
         } else if let (Some(q), Some(want)) = (self.target, self.velocity_command) {
             // DWA's chosen velocity, held until the next window, within the limits.
-            (motion::limit(want, velocity, limits), Some(q))
+            (motion::limit(want, velocity, limits), Some(q), Some(q))
         } else if let Some(q) = self.target {
+            // Along the chord the planner checked, from where it decided.
             let stop_in = (q[0] - p[0]).hypot(q[1] - p[1]);
-            let (c, _) = motion::drive(pose, velocity, q, stop_in, limits, track)?;
-            (c, Some(q))
+            let aim = self
+                .origin
+                .map_or(q, |o| motion::carrot(o, q, p, track.lookahead));
+            let (c, _) = motion::drive(pose, velocity, aim, stop_in, limits, track)?;
+            (c, Some(q), Some(aim))
         } else {
-            (motion::limit(Twist::ZERO, velocity, limits), None)
+            (motion::limit(Twist::ZERO, velocity, limits), None, None)
         };
         let braked = !self.arc_clear(&view, pose, c, limits);
         if braked {
@@ -877,7 +937,7 @@ impl Navigator {
             // Standing, it turns in place towards the point (a disc turning in place sweeps
             // nothing): once it faces the point the arc is the planner's chord.
             if c.v == 0.0 {
-                if let Some(q) = local_goal {
+                if let Some(q) = aim {
                     let h = (q[1] - p[1]).atan2(q[0] - p[0]);
                     c = motion::turn(pose, velocity, h, limits, track)?.0;
                     if c.w == 0.0 {
@@ -897,6 +957,67 @@ impl Navigator {
             decided,
             braked,
         })
+    }
+
+    /// The retreat of a robot with no move all round (Nav2's back-up behaviour, driven forward
+    /// after a turn in place: the base does not reverse): the point of its trail farthest back,
+    /// at most one step (the planner's `step`) along it, whose chord from the robot is clear of
+    /// what it knows now for the robot's own disc (coming no closer to it than the robot is);
+    /// `None` if none is at least a robot radius away. The places the robot has been are where
+    /// its disc fitted; the planner's candidates, a full step away, need more room than a
+    /// pocket between poles has.
+    fn retreat<S: Sensed>(&self, view: &View<'_, S>, pose: Pose2) -> Option<[f64; 2]> {
+        let p = [pose.x, pose.y];
+        let pad = match view {
+            View::Exact(_) => GUARD_PAD,
+            _ => self.cfg.scan_margin.max(GUARD_PAD),
+        };
+        let need = (self.radius + pad).min(self.known_clearance(view, p, p));
+        let reach = self.planner.sensor().step;
+        let mut along = 0.0;
+        let mut prev = p;
+        let mut best = None;
+        for &q in self.trail.iter().rev() {
+            along += (q[0] - prev[0]).hypot(q[1] - prev[1]);
+            prev = q;
+            if along > reach {
+                break;
+            }
+            if (q[0] - p[0]).hypot(q[1] - p[1]) >= self.radius
+                && self.known_clearance(view, p, q) >= need
+            {
+                best = Some(q);
+            }
+        }
+        best
+    }
+
+    /// Whether the way to the point `q` the robot drives to is still open in what it knows now:
+    /// the chord from the robot clear of the known obstacles for the planner's disc (and the
+    /// scan margin), coming no closer to them than the robot already is, and clear of the
+    /// moving discs over the time the base takes to drive it.
+    fn way_clear<S: Sensed>(
+        &self,
+        view: &View<'_, S>,
+        pose: Pose2,
+        q: [f64; 2],
+        movers: &[MovingDisc],
+        l: &UnicycleLimits,
+    ) -> bool {
+        let p = [pose.x, pose.y];
+        let r = self.planner.sensor().robot_radius;
+        let pad = match view {
+            View::Exact(_) => 0.0,
+            _ => self.cfg.scan_margin,
+        };
+        let need = (r + pad).min(self.known_clearance(view, p, p));
+        if self.known_clearance(view, p, q) < need {
+            return false;
+        }
+        let duration = (q[0] - p[0]).hypot(q[1] - p[1]) / l.max_speed;
+        movers.is_empty()
+            || crate::planner::moving_contact_time(p, q, r, movers, duration.max(1e-9), 0.0)
+                .is_infinite()
     }
 
     /// The collision guard: whether the robot's disc stays clear of what it knows along the arc

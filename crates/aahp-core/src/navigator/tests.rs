@@ -551,3 +551,122 @@ fn bad_scans_are_refused_before_perception() {
     nav.tick_scan(&map, 1.4, pose, Twist::ZERO, scan, &[])
         .unwrap();
 }
+
+/// A closed 1.1 x 0.8 m box round a 0.3 m robot standing at (4.4, 5.0), heading east: no
+/// 0.5 m step anywhere, a little room behind it.
+fn pocket() -> World {
+    let walls = [
+        Obstacle::Rect {
+            min: [3.0, 4.0],
+            max: [5.0, 4.6],
+        },
+        Obstacle::Rect {
+            min: [3.0, 5.4],
+            max: [5.0, 6.0],
+        },
+        Obstacle::Rect {
+            min: [3.0, 4.0],
+            max: [3.7, 6.0],
+        },
+        Obstacle::Rect {
+            min: [4.8, 4.0],
+            max: [5.0, 6.0],
+        },
+    ];
+    World::new([10.0, 10.0], &walls).unwrap()
+}
+
+#[test]
+fn a_driving_robot_keeps_its_point_when_no_forward_move_is_found() {
+    // Driving east at 0.2 m/s towards a point 0.05 m ahead, whose chord is clear: no 0.5 m
+    // step is feasible in the box, and the base drives on to the point instead of braking
+    // into the recovery chain.
+    let world = pocket();
+    let goal = [9.0, 9.0];
+    let pose = Pose2::new(4.4, 5.0, 0.0);
+    let vel = Twist::new(0.2, 0.0);
+    let q = [4.45, 5.0];
+    let tick = |keep: bool| {
+        let mut nav = Navigator::new(aahp(goal), config(unicycle()), goal).unwrap();
+        nav.target = Some(q);
+        nav.origin = Some([4.3, 5.0]);
+        if !keep {
+            // The same tick when the point's way is closed: the previous behaviour.
+            nav.target = Some([4.95, 5.0]);
+        }
+        nav.tick(0.0, pose, vel, View::Exact(&world), &[]).unwrap()
+    };
+    let kept = tick(true);
+    assert!(kept.decided, "{kept:?}");
+    assert_eq!(kept.status, NavStatus::Driving, "{kept:?}");
+    assert_eq!(kept.local_goal, Some(q), "{kept:?}");
+    assert!(kept.v > 0.0, "{kept:?}");
+    let dropped = tick(false);
+    assert_eq!(dropped.status, NavStatus::Recovering, "{dropped:?}");
+    assert!(
+        dropped.v < vel.v && dropped.local_goal.is_none(),
+        "{dropped:?}"
+    );
+}
+
+#[test]
+fn a_robot_with_no_move_all_round_backs_the_way_it_came() {
+    let world = pocket();
+    let goal = [9.0, 9.0];
+    let l = UnicycleLimits::default();
+    let start = Pose2::new(4.4, 5.0, 0.0);
+    let navigator = |trail: Vec<[f64; 2]>| {
+        let mut nav = Navigator::new(aahp(goal), config(unicycle()), goal).unwrap();
+        nav.trail = trail;
+        nav.turns = nav.cfg.recovery_turns;
+        nav
+    };
+    // The way it came: along the box's axis from the west, 0.1 m apart. The farthest trail
+    // point within a step whose chord keeps the robot's clearance is (4.05, 5.0) (3.95 is
+    // 0.25 m from the wall behind).
+    let trail: Vec<[f64; 2]> = (0..5).map(|k| [3.95 + 0.1 * k as f64, 5.0]).collect();
+    let mut nav = navigator(trail);
+    let first = nav
+        .tick(0.0, start, Twist::ZERO, View::Exact(&world), &[])
+        .unwrap();
+    assert_eq!(first.status, NavStatus::Recovering, "{first:?}");
+    let q = first.local_goal.unwrap();
+    assert!(
+        (q[0] - 4.05).abs() < 1e-9 && q[1] == 5.0,
+        "retreats to {q:?}"
+    );
+    assert_eq!(nav.recoveries(), 1);
+    // Driven there: turned round in place (the base does not reverse), then forward.
+    let (mut pose, mut vel) = (start, Twist::new(first.v, first.w));
+    pose = motion::integrate(pose, vel, l.period);
+    let mut turned_in_place = false;
+    for k in 1..200 {
+        let c = drive_only(&mut nav, k as f64 * l.period, pose, vel, &world);
+        assert!(c.v >= 0.0);
+        turned_in_place |= c.v == 0.0 && c.w != 0.0;
+        let next = motion::integrate(pose, Twist::new(c.v, c.w), l.period);
+        let cl = world.segment_clearance([pose.x, pose.y], [next.x, next.y]);
+        assert!(cl > 0.3, "contact at tick {k}: {pose:?} -> {next:?} ({cl})");
+        pose = next;
+        vel = Twist::new(c.v, c.w);
+    }
+    assert!(turned_in_place);
+    assert!(
+        (pose.x - q[0]).hypot(pose.y - q[1]) < 0.05,
+        "drove back: {pose:?}"
+    );
+    // Without a trail there is nowhere to go back to: stuck, with the reason.
+    let mut nav = navigator(Vec::new());
+    let c = nav
+        .tick(0.0, start, Twist::ZERO, View::Exact(&world), &[])
+        .unwrap();
+    assert_eq!(c.status, NavStatus::Stuck, "{c:?}");
+    assert!(c.reason.contains("no feasible candidate"), "{}", c.reason);
+    // Nor without the recovery chain (`rotate = false`: the paper's `Stuck`).
+    let mut nav = navigator((0..5).map(|k| [3.95 + 0.1 * k as f64, 5.0]).collect());
+    nav.cfg.rotate = false;
+    let c = nav
+        .tick(0.0, start, Twist::ZERO, View::Exact(&world), &[])
+        .unwrap();
+    assert_eq!(c.status, NavStatus::Stuck, "{c:?}");
+}
