@@ -820,10 +820,18 @@ impl Navigator {
         // DWA lives in velocity space: it chooses a new (v, w) at every scan.
         let dwa = matches!(self.planner.method(), Method::Dwa(_));
         let fresh = !matches!(view, View::Nothing);
+        // A new scan that closes the way to the point (a pole that came into view on the chord)
+        // calls for a new decision at once, as a path found invalid does in Nav2. (The exact
+        // world shows nothing new: what closes a chord there moves, and movers decide anyway.)
+        let blocked = matches!(view, View::Scan(_))
+            && self
+                .target
+                .is_some_and(|q| !self.way_clear(&view, pose, q, movers, limits));
         // Among moving discs it decides at every scan: a walker does not wait for the carrot.
         let due = dwa
             || !movers.is_empty()
             || near_target
+            || blocked
             || t - self.last_decision >= 2.0 * self.cfg.horizon[0];
         let mut decided = false;
         if fresh && due {
@@ -860,7 +868,8 @@ impl Navigator {
                     }
                     self.recovering = recovered;
                     self.target = Some([step.pose.x, step.pose.y]);
-                    self.origin = Some(p);
+                    // DWA's point ends an arc of its own window, not a chord: driven to itself.
+                    self.origin = (!dwa).then_some(p);
                     self.heading = None;
                     self.velocity_command = match (dwa, recovered, self.planner.dwa_state()) {
                         (true, false, Some(d)) => Some(Twist::new(d.velocity[0], d.velocity[1])),
@@ -881,7 +890,9 @@ impl Navigator {
                     }
                     self.recovering = true;
                     self.target = None;
-                } else if let Some(q) = self.cfg.rotate.then(|| self.retreat(&view, pose)).flatten()
+                } else if let Some(q) = (self.cfg.rotate && !dwa)
+                    .then(|| self.retreat(&view, pose))
+                    .flatten()
                 {
                     // No move all round: back the way it came (turned round, forward), and
                     // decide again from there.
