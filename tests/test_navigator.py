@@ -74,7 +74,10 @@ def test_simulate_and_a_host_of_its_own_agree_with_tracking_and_re_planning_on()
                        unknown=[aahp.Rect(5.0, 2.5, 5.3, 5.5)])
     res = aahp.simulate(sc, "aahp")
     assert res.outcome == "reached" and res.replans >= 1 and res.collisions == 0
-    truth = aahp.World(size=(12.0, 8.0), obstacles=[aahp.Rect(5.0, 2.5, 5.3, 5.5)])
+    # The scene simulate scans (the map plus the unknown wall): a world holding the wall as a
+    # mapped obstacle gives ranges that differ in the last bits (up to 4e-14 m), enough to flip a
+    # young track somewhere along 18 s of episode.
+    truth = aahp.sim._scene(sc)
     nav = aahp.Navigator(sc, "aahp")
     assert nav.tracks and nav.remembers
     pose, vel, t = sc.start, (0.0, 0.0), 0.0

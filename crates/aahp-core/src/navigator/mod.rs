@@ -274,6 +274,14 @@ fn check_tick_time(t: f64, last: Option<f64>) -> Result<()> {
 const GUARD_SPACING: f64 = 0.25;
 /// Clearance (m) the guard keeps beyond the robot radius in the exact world.
 const GUARD_PAD: f64 = 1e-3;
+/// Speed (m/s) from which a moving disc is moving: the tracker's `min_speed` (a track it calls
+/// moving is at least this fast; the young tracks of static poles, not yet called static, are
+/// estimated at up to about 0.19 m/s in the pole fields). Among such discs a driving unicycle
+/// that finds no forward move does not keep its point.
+pub const MOVING_SPEED: f64 = 0.2;
+/// Rounding slack (m) of the "no closer than it already is" tests of the kept point and the
+/// retreat.
+const CLEARANCE_SLACK: f64 = 1e-9;
 /// Spacing (m) of the points of the robot's trail (unicycle).
 pub const TRAIL_SPACING: f64 = 0.1;
 /// Points of the trail kept (the newest).
@@ -851,9 +859,14 @@ impl Navigator {
                 }
                 // A point whose way is still open is kept when no forward move is found: the
                 // recovery's moves all round (behind a base that is driving) wait for a base
-                // that has no way on. (DWA brakes first, as before: its window is the move.)
+                // that has no way on. Not among discs that move: the evasive move must not wait
+                // (corridor_crossing 5000-5019 under "unicycle": 11 -> 3 reached when it did).
+                // (DWA brakes first, as before: its window is the move.)
                 let keep = !dwa
                     && velocity.v > 0.0
+                    && !movers
+                        .iter()
+                        .any(|m| m.velocity[0].hypot(m.velocity[1]) >= MOVING_SPEED)
                     && self
                         .target
                         .is_some_and(|q| self.way_clear(&view, pose, q, movers, limits));
@@ -983,7 +996,7 @@ impl Navigator {
             View::Exact(_) => GUARD_PAD,
             _ => self.cfg.scan_margin.max(GUARD_PAD),
         };
-        let need = (self.radius + pad).min(self.known_clearance(view, p, p));
+        let need = (self.radius + pad).min(self.known_clearance(view, p, p)) - CLEARANCE_SLACK;
         let reach = self.planner.sensor().step;
         let mut along = 0.0;
         let mut prev = p;
@@ -1021,7 +1034,9 @@ impl Navigator {
             View::Exact(_) => 0.0,
             _ => self.cfg.scan_margin,
         };
-        let need = (r + pad).min(self.known_clearance(view, p, p));
+        // No closer than the robot already is, up to rounding (the chord's clearance is often
+        // the robot's own, computed another way).
+        let need = (r + pad).min(self.known_clearance(view, p, p)) - CLEARANCE_SLACK;
         if self.known_clearance(view, p, q) < need {
             return false;
         }
