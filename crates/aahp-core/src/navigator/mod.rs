@@ -268,6 +268,11 @@ pub struct Navigator {
     ticks: u64,
     /// A scan centred on the heading ([`Navigator::tick_scan`]).
     centred: Vec<f64>,
+    /// For the discs the last [`Navigator::perceive`] gave (the last ones of the next tick's
+    /// movers, after the host's), which are young tracks (not classified moving).
+    young_next: Option<Vec<bool>>,
+    /// The same for the current tick's movers (the last `young.len()` of them).
+    young: Vec<bool>,
 }
 
 /// A tick's time: finite, never before the last tick's.
@@ -291,9 +296,11 @@ const GUARD_SPACING: f64 = 0.25;
 /// Clearance (m) the guard keeps beyond the robot radius in the exact world.
 const GUARD_PAD: f64 = 1e-3;
 /// Speed (m/s) from which a moving disc is moving: the tracker's `min_speed` (a track it calls
-/// moving is at least this fast; the young tracks of static poles, not yet called static, are
-/// estimated at up to about 0.19 m/s in the pole fields). Among such discs a driving unicycle
-/// that finds no forward move does not keep its point.
+/// moving is at least this fast). Among such discs a driving unicycle that finds no forward move
+/// does not keep its point; a perceived disc counts only when its track is classified moving
+/// ([`Navigator::perceived_moving`]): the young tracks of poles just seen get estimated speeds
+/// above it often enough that the keep was lost in the pole fields (held out 2000-2199: 192 ->
+/// 196 of 200 reached with the flag).
 pub const MOVING_SPEED: f64 = 0.2;
 /// Rounding slack (m) of the "no closer than it already is" tests of the kept point and the
 /// retreat.
@@ -347,6 +354,8 @@ impl Navigator {
             senses: None,
             ticks: 0,
             centred: Vec::new(),
+            young_next: None,
+            young: Vec::new(),
         })
     }
 
@@ -374,6 +383,14 @@ impl Navigator {
     /// wall images; empty without a tracker).
     pub fn perceived(&self) -> &[MovingDisc] {
         self.senses.as_ref().map_or(&[], |s| &s.discs)
+    }
+
+    /// For each of [`Navigator::perceived`], whether its track is classified moving (`false`: a
+    /// track too young to tell, such as a pole just seen). A driving unicycle that finds no
+    /// forward move keeps its point among young tracks, not among moving ones
+    /// ([`MOVING_SPEED`]).
+    pub fn perceived_moving(&self) -> &[bool] {
+        self.senses.as_ref().map_or(&[], |s| &s.moving)
     }
 
     /// Re-plans of the reference path so far.
@@ -425,6 +442,10 @@ impl Navigator {
         if let Some(p) = path {
             self.planner.set_reference(p)?;
         }
+        self.young_next = self
+            .senses
+            .as_ref()
+            .map(|s| s.moving.iter().map(|m| !m).collect());
         Ok(discs)
     }
 
@@ -525,6 +546,8 @@ impl Navigator {
         self.last_step = None;
         self.recoveries = 0;
         self.cloud = None;
+        self.young_next = None;
+        self.young.clear();
         self.ticks = 0;
         if let Some(s) = self.senses.as_mut() {
             // Rebuilding what was valid when it was set cannot fail.
@@ -553,6 +576,7 @@ impl Navigator {
         movers: &[MovingDisc],
     ) -> Result<Command> {
         self.ticks += 1;
+        self.young = self.young_next.take().unwrap_or_default();
         check_tick_time(t, self.last_t)?;
         motion::check_state(pose, velocity)?;
         let dt = self.last_t.map_or(0.0, |t0| t - t0);
@@ -899,9 +923,12 @@ impl Navigator {
                 // (DWA brakes first, as before: its window is the move.)
                 let keep = !dwa
                     && velocity.v > 0.0
-                    && !movers
-                        .iter()
-                        .any(|m| m.velocity[0].hypot(m.velocity[1]) >= MOVING_SPEED)
+                    && !movers.iter().enumerate().any(|(i, m)| {
+                        // The perceived discs are the last of the movers, after the host's.
+                        let tail = (i + self.young.len()).checked_sub(movers.len());
+                        !tail.is_some_and(|j| self.young[j])
+                            && m.velocity[0].hypot(m.velocity[1]) >= MOVING_SPEED
+                    })
                     && self
                         .target
                         .is_some_and(|q| self.way_clear(&view, pose, q, movers, limits));

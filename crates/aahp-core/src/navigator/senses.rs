@@ -78,6 +78,8 @@ pub(super) struct Senses {
     pub(super) replans: usize,
     /// The moving discs of the last scan perceived (wall images included).
     pub(super) discs: Vec<MovingDisc>,
+    /// For each of `discs`, whether its track is classified moving (an image: its disc's).
+    pub(super) moving: Vec<bool>,
 }
 
 impl Senses {
@@ -113,6 +115,7 @@ impl Senses {
             last_replan: None,
             replans: 0,
             discs: Vec::new(),
+            moving: Vec::new(),
         };
         s.build()?;
         Ok(s)
@@ -146,6 +149,7 @@ impl Senses {
     pub(super) fn reset(&mut self) -> Result<()> {
         self.replans = 0;
         self.discs.clear();
+        self.moving.clear();
         self.geometry = self.cfg.geometry;
         self.build()
     }
@@ -217,17 +221,33 @@ impl Senses {
                 }
             }
         }
+        self.moving.clear();
         let discs = match self.tracker.as_mut() {
             Some(tr) => {
                 tr.observe_hits(&hits, t)?;
                 let d = tr.moving_discs();
+                self.moving = tr.moving_flags();
                 match self.cfg.images {
-                    Some(h) if !d.is_empty() => wall_images(map, &d, h, IMAGE_MIN_COS),
+                    Some(h) if !d.is_empty() => {
+                        // The images follow the discs, in their order (`wall_images`): each
+                        // takes its disc's flag.
+                        let mut flags = self.moving.clone();
+                        for (k, one) in d.iter().enumerate() {
+                            if wall_images(map, std::slice::from_ref(one), h, IMAGE_MIN_COS).len()
+                                > 1
+                            {
+                                flags.push(self.moving[k]);
+                            }
+                        }
+                        self.moving = flags;
+                        wall_images(map, &d, h, IMAGE_MIN_COS)
+                    }
                     _ => d,
                 }
             }
             None => Vec::new(),
         };
+        debug_assert_eq!(self.moving.len(), discs.len());
         self.discs.clone_from(&discs);
         Ok((discs, new_path))
     }

@@ -719,3 +719,52 @@ fn a_robot_with_no_move_all_round_backs_the_way_it_came() {
         .unwrap();
     assert_eq!(c.status, NavStatus::Stuck, "{c:?}");
 }
+
+/// The perceived discs carry the tracker's word: a walker crossing in front of a standing robot
+/// is moving after a few scans, a pole just seen is young (not moving), and the wall images of a
+/// disc take its flag (what the kept point of a driving unicycle reads, `MOVING_SPEED`).
+#[test]
+fn perceived_discs_say_which_tracks_move() {
+    let map = World::new([20.0, 20.0], &[]).unwrap();
+    let goal = [16.0, 10.0];
+    let mut nav = Navigator::new(
+        aahp_on_path(vec![[2.0, 10.0], goal]),
+        config(unicycle()),
+        goal,
+    )
+    .unwrap();
+    nav.set_senses(senses(false)).unwrap();
+    let s = sensor();
+    let pose = Pose2::new(2.0, 10.0, 0.0);
+    let (mut saw_walker_moving, mut saw_young_pole) = (false, false);
+    for k in 0..12 {
+        let t = 0.1 * k as f64;
+        let walker = Obstacle::Circle {
+            center: [4.0, 8.5 + 0.8 * t],
+            radius: 0.3,
+        };
+        // A pole that appears at the last two scans: just seen, young.
+        let mut obs = vec![walker];
+        if k >= 10 {
+            obs.push(Obstacle::Circle {
+                center: [3.5, 12.0],
+                radius: 0.1,
+            });
+        }
+        let truth = World::new([20.0, 20.0], &obs).unwrap();
+        let mut r = vec![0.0; s.lidar_rays];
+        truth.scan(pose, s.lidar_fov, s.range, &mut r);
+        let discs = nav.perceive(&map, t, pose, &r, s.lidar_fov).unwrap();
+        let flags = nav.perceived_moving().to_vec();
+        assert_eq!(flags.len(), discs.len());
+        assert_eq!(nav.perceived().len(), discs.len());
+        for (d, m) in discs.iter().zip(&flags) {
+            let at_walker = (d.center[0] - 4.0).hypot(d.center[1] - (8.5 + 0.8 * t)) < 0.3;
+            let at_pole = (d.center[0] - 3.5).hypot(d.center[1] - 12.0) < 0.3;
+            saw_walker_moving |= at_walker && *m;
+            saw_young_pole |= at_pole && !*m;
+            assert!(!(at_pole && *m), "a pole seen once is not moving: {d:?}");
+        }
+    }
+    assert!(saw_walker_moving && saw_young_pole);
+}

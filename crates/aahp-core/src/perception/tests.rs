@@ -245,9 +245,10 @@ fn a_box_the_map_does_not_know_settles_and_stops_being_tracked() {
     let map = World::new([20.0, 20.0], &[]).unwrap();
     let truth = World::new(
         [20.0, 20.0],
+        // Its face (0.36 m) shorter than `flat_run`: a longer face is structure, never tracked.
         &[Obstacle::Rect {
-            min: [5.0, 9.6],
-            max: [5.6, 10.4],
+            min: [5.0, 9.82],
+            max: [5.3, 10.18],
         }],
     )
     .unwrap();
@@ -564,8 +565,9 @@ mod any_near_cases {
 
 /// An unmapped wall seen by a robot driving at it: the visible part grows, and with it the
 /// cluster's fitted circle slides along the wall. Once its cluster is larger than `max_radius`
-/// the wall is structure: its track is dropped and it gives no disc; with `max_radius` raised it
-/// stays a large disc "moving" along the wall (the bug this guards).
+/// the wall is structure: its track is dropped and it gives no disc; with `max_radius` raised
+/// (and the straight-face test off) it stays a large disc "moving" along the wall (the bug this
+/// guards). With `max_radius` raised alone the face test catches it.
 #[test]
 fn an_unmapped_wall_is_structure_not_a_mover() {
     let map = World::new([12.0, 8.0], &[]).unwrap();
@@ -592,12 +594,18 @@ fn an_unmapped_wall_is_structure_not_a_mover() {
     assert_eq!(run(TrackerConfig::default()), 0);
     let unbounded = TrackerConfig {
         max_radius: 100.0,
+        flat_run: 0.0,
         ..TrackerConfig::default()
     };
     assert!(
         run(unbounded) > 0,
         "without the bound the wall is a moving disc"
     );
+    let faces_only = TrackerConfig {
+        max_radius: 100.0,
+        ..TrackerConfig::default()
+    };
+    assert_eq!(run(faces_only), 0, "the face test alone makes it structure");
 }
 
 /// `unknown_boxes` (benches/python/unknown_boxes.py) in miniature: the robot drives past the end

@@ -666,6 +666,17 @@ impl Perception {
             .collect()
     }
 
+    /// For each disc of [`Perception::moving_discs`], in its order, whether its track is
+    /// classified moving (`false`: unknown, a track too young to tell, such as a pole just seen).
+    pub fn moving_flags(&self) -> Vec<bool> {
+        let c = &self.config;
+        self.tracks
+            .iter()
+            .filter(|tr| !tr.is_static(c))
+            .map(Track::is_moving)
+            .collect()
+    }
+
     /// [`Perception::observe`] the scan of a decision, then its [`Perception::moving_discs`].
     ///
     /// # Errors
