@@ -287,14 +287,15 @@ def test_aahp_with_scan_sensing_gets_through_walkers_on_the_ros_maps() -> None:
     # structure not tracked, `max_radius`, too): 14 / 5. A mover slowing below `min_speed` is
     # unknown again, not static at once (walkers turning at the corridor walls were hit): 12 / 7
     # here, a reshuffle of these 20 (over seeds 0-199, 164 reached / 29 collisions against
-    # 168 / 28 before; dev corridors 193 / 6 -> 198 / 2). This pins the measured counts. None
+    # 168 / 28 before; dev corridors 193 / 6 -> 198 / 2); 12 / 8 once static tracks are kept
+    # 30 s unseen (seeds 0-99: 80 / 16 -> 82 / 17). This pins the measured counts. None
     # may end stuck beside a wall it does not touch (the scan margin gives way to the robot's
     # own clearance).
     worlds = [rosmap_walkers(s) for s in range(20)]
     res = [aahp.simulate(sc, "aahp") for sc in worlds]
     outcomes = [r.outcome for r in res]
     assert outcomes.count("reached") >= 12, outcomes
-    assert sum(r.collisions > 0 for r in res) <= 7
+    assert sum(r.collisions > 0 for r in res) <= 8
     assert sum(r.outcome != "reached" for sc, r in zip(worlds, res) if not sc.description.startswith("tb3_sandbox")) <= 1
     assert not any(r.outcome == "stuck" and "no feasible candidate" in r.reason for r in res)
 

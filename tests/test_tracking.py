@@ -86,8 +86,13 @@ def test_a_box_the_map_does_not_know_stops_being_tracked_once_it_has_settled() -
         counts.append(len(t.tracks()))
     assert counts[0] == discs[0] == 1  # first seen: a track, unknown (it might be moving): a disc
     assert discs[5] == 0  # seen standing for half a second: static, no disc
-    # Hit in the same cells for `settle` s, its hits are static; its track coasts `coast` s more.
-    assert counts[-1] == 0
+    # Hit in the same cells for `settle` s, its hits are static (not tracked); its static track
+    # is kept `static_keep` s unseen (an obstacle does not go away), `coast` s with 0.
+    assert counts[-1] == 1 and discs[-1] == 0
+    t1 = _tracker(w, static_keep=0.0)
+    for k in range(26):
+        t1.update(pose, _scene_scan(w, pose, [box]), FOV, 0.1 * k)
+    assert len(t1.tracks()) == 0
     # Settling is off with settle=0: the box stays a track, static (no disc).
     t0 = _tracker(w, settle=0.0)
     for k in range(26):

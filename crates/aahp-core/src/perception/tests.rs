@@ -264,7 +264,24 @@ fn a_box_the_map_does_not_know_settles_and_stops_being_tracked() {
         assert_eq!(p.moving_discs().is_empty(), k >= 2, "k = {k}");
     }
     assert_eq!(counts[0], 1);
-    assert_eq!(counts[25], 0, "{counts:?}");
+    // Its hits settled (not tracked any more); its static track is kept `static_keep` s unseen.
+    assert_eq!(counts[25], 1, "{counts:?}");
+    let mut p = Perception::new(
+        TrackerConfig {
+            static_keep: 0.0,
+            ..TrackerConfig::default()
+        },
+        lidar,
+    )
+    .unwrap();
+    for k in 0..26 {
+        p.observe(&map, pose, &scan(&truth, pose, &lidar), 0.1 * k as f64)
+            .unwrap();
+    }
+    assert!(
+        p.tracks().is_empty(),
+        "without static_keep it coasts `coast` s and goes"
+    );
 }
 
 #[test]
@@ -649,4 +666,51 @@ fn a_box_face_is_structure_not_a_mover() {
     let (_, pts) = hits.unexplained(0.1).unwrap();
     assert!(pts.len() >= 8, "{}", pts.len());
     assert!(super::tracker::straight_run(&pts, 0.03) < 0.2);
+}
+
+/// `pole_field(1030)`'s loop in miniature: a robot sees a pole, drives out of its lidar's range
+/// for 3 s (longer than `coast`), and comes back. The static track is kept (`static_keep`): the
+/// pole is static at once, no disc. Dropped after `coast` (`static_keep` 0) it comes back young,
+/// a growing disc (the bug this guards: AAHP shuttled in front of the gap such discs closed).
+#[test]
+fn a_static_pole_out_of_sight_is_still_static_when_seen_again() {
+    let map = World::new([10.0, 10.0], &[]).unwrap();
+    let truth = World::new([10.0, 10.0], &[circle(5.0, 7.0, 0.1)]).unwrap();
+    let lidar = Lidar::spread(TAU * 359.0 / 360.0, 360, 3.5);
+    let run = |config: TrackerConfig| {
+        let mut p = Perception::new(config, lidar).unwrap();
+        // 3 m from the pole, then 6.5 m (beyond the 3.5 m range).
+        let (near, far) = (
+            Pose2::new(5.0, 4.0, FRAC_PI_2),
+            Pose2::new(5.0, 0.5, FRAC_PI_2),
+        );
+        for k in 0..10 {
+            let d = p
+                .update(&map, near, &scan(&truth, near, &lidar), 0.1 * k as f64)
+                .unwrap();
+            if k == 0 {
+                assert_eq!(d.len(), 1, "first seen: young, a disc");
+            }
+            if k >= 3 {
+                assert!(d.is_empty(), "static after three scans: {d:?}");
+            }
+        }
+        for k in 10..40 {
+            p.update(&map, far, &scan(&truth, far, &lidar), 0.1 * k as f64)
+                .unwrap();
+        }
+        p.update(&map, near, &scan(&truth, near, &lidar), 4.0)
+            .unwrap()
+            .len()
+    };
+    assert_eq!(run(TrackerConfig::default()), 0);
+    let forget = TrackerConfig {
+        static_keep: 0.0,
+        ..TrackerConfig::default()
+    };
+    assert_eq!(
+        run(forget),
+        1,
+        "dropped after coast, it comes back young: a disc"
+    );
 }

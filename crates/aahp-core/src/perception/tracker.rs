@@ -127,6 +127,12 @@ pub struct TrackerConfig {
     /// How far (m) the hits of a straight run may lie from its chord ([`TrackerConfig::flat_run`]).
     /// Default 0.03 (a simulated lidar is exact; a real one's range noise is 1-3 cm).
     pub flat_tol: f64,
+    /// Seconds a static track is kept while unseen (any other track is kept `coast` s): an
+    /// obstacle does not go away when the robot looks elsewhere. Dropped after `coast`, a pole
+    /// came back as a new, young track, a growing disc, whenever the robot turned back to it, and
+    /// AAHP shuttled in front of the gap it closed (pole fields under "jump", dev 1000-1199:
+    /// 190 -> 200 of 200 reached with 30 s). Default 30 (the memory's).
+    pub static_keep: f64,
 }
 
 impl Default for TrackerConfig {
@@ -155,13 +161,14 @@ impl Default for TrackerConfig {
             max_radius: 0.75,
             flat_run: 0.4,
             flat_tol: 0.03,
+            static_keep: 30.0,
         }
     }
 }
 
 impl TrackerConfig {
     /// The names of the numeric parameters [`TrackerConfig::set`] knows (`growth` among them).
-    pub const NAMES: [&'static str; 23] = [
+    pub const NAMES: [&'static str; 24] = [
         "link",
         "pad",
         "growth",
@@ -185,6 +192,7 @@ impl TrackerConfig {
         "max_radius",
         "flat_run",
         "flat_tol",
+        "static_keep",
     ];
 
     /// Set one parameter by name (`growth` sets the constant growth; NaN: from the covariance).
@@ -239,6 +247,7 @@ impl TrackerConfig {
             "max_radius" => &mut self.max_radius,
             "flat_run" => &mut self.flat_run,
             "flat_tol" => &mut self.flat_tol,
+            "static_keep" => &mut self.static_keep,
             other => {
                 return Err(Error::UnknownMethod(format!(
                     "unknown tracker parameter {other:?} (known: {})",
@@ -276,6 +285,7 @@ impl TrackerConfig {
             "max_radius" => self.max_radius,
             "flat_run" => self.flat_run,
             "flat_tol" => self.flat_tol,
+            "static_keep" => self.static_keep,
             _ => return None,
         })
     }
@@ -500,7 +510,16 @@ impl Perception {
         hits.check_lidar(&self.lidar)?;
         let (meas, walls) = self.clusters(hits, t)?;
         let c = self.config;
-        self.tracks.retain(|tr| t - tr.seen <= c.coast);
+        // A static track is kept `static_keep` s unseen (an obstacle does not go away), any other
+        // `coast` s.
+        self.tracks.retain(|tr| {
+            let keep = if tr.is_static(&c) {
+                c.coast.max(c.static_keep)
+            } else {
+                c.coast
+            };
+            t - tr.seen <= keep
+        });
         if !walls.is_empty() {
             // A track not moving within `gate` of structure was a piece of it, seen before the
             // rest came into view: dropped. A moving track keeps its course (dropping those too
