@@ -70,6 +70,8 @@ def corridor_crossing(seed: int = 0, n_workers: int | None = None, n_boxes: int 
             b = Rect(x, y, x + w, y + h)
             if all(abs(x - o.x0) > 3.0 for o in boxes if isinstance(o, Rect)):
                 boxes.append(b)
+        # The boxes alone, the border far off: the clearance of a walker's route from them.
+        boxes_only = World(size=(L + 200.0, H + 200.0), origin=(-100.0, -100.0), obstacles=boxes)
         movers = []
         for i in range(n):
             for _ in range(100):
@@ -81,8 +83,7 @@ def corridor_crossing(seed: int = 0, n_workers: int | None = None, n_boxes: int 
                 # People walk round boxes, not through them: a route that passes through a box
                 # (its disc within 5 cm of it) is drawn again. Before 2026-12-20 it was not, and
                 # in 84 of 200 worlds a walker stepped out of a box the robot could not see into.
-                (ax, ay), (bx, by) = (x, y0), m.waypoints[0]
-                if all(_segment_rect_distance((ax, ay), (bx, by), b) > rad + 0.05 for b in boxes if isinstance(b, Rect)):
+                if float(boxes_only.segment_clearance((x, y0), m.waypoints[0])) > rad + 0.05:
                     break
             movers.append(m)
         try:
@@ -95,21 +96,6 @@ def corridor_crossing(seed: int = 0, n_workers: int | None = None, n_boxes: int 
         if _reachable(sc):
             return sc
     raise _aahp.ScenarioError(f"corridor_crossing: no valid layout for seed {seed}")
-
-
-def _segment_rect_distance(a: tuple[float, float], b: tuple[float, float], box: Rect) -> float:
-    """Distance (m) from the segment ``a b`` to the rectangle ``box`` (0 when they meet): the
-    distance of the segment's points sampled every centimetre (exact enough to keep a walker's
-    disc off a box)."""
-    n = max(1, int(math.ceil(math.dist(a, b) / 0.01)))
-    best = math.inf
-    for k in range(n + 1):
-        f = k / n
-        px, py = a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])
-        dx = max(box.x0 - px, 0.0, px - box.x1)
-        dy = max(box.y0 - py, 0.0, py - box.y1)
-        best = min(best, math.hypot(dx, dy))
-    return best
 
 
 #: Aisles of the shipped factory map that workers walk: polylines (m).
