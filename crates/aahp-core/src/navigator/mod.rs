@@ -268,11 +268,11 @@ pub struct Navigator {
     ticks: u64,
     /// A scan centred on the heading ([`Navigator::tick_scan`]).
     centred: Vec<f64>,
-    /// For the discs the last [`Navigator::perceive`] gave (the last ones of the next tick's
-    /// movers, after the host's), which are young tracks (not classified moving).
-    young_next: Option<Vec<bool>>,
-    /// The same for the current tick's movers (the last `young.len()` of them).
-    young: Vec<bool>,
+    /// A [`Navigator::perceive`] since the last tick: its discs are the last of the next tick's
+    /// movers, after the host's, flagged by [`Navigator::perceived_moving`].
+    perceived_pending: bool,
+    /// The current tick's movers end with the perceived discs.
+    perceived_now: bool,
 }
 
 /// A tick's time: finite, never before the last tick's.
@@ -354,8 +354,8 @@ impl Navigator {
             senses: None,
             ticks: 0,
             centred: Vec::new(),
-            young_next: None,
-            young: Vec::new(),
+            perceived_pending: false,
+            perceived_now: false,
         })
     }
 
@@ -442,10 +442,7 @@ impl Navigator {
         if let Some(p) = path {
             self.planner.set_reference(p)?;
         }
-        self.young_next = self
-            .senses
-            .as_ref()
-            .map(|s| s.moving.iter().map(|m| !m).collect());
+        self.perceived_pending = true;
         Ok(discs)
     }
 
@@ -546,8 +543,8 @@ impl Navigator {
         self.last_step = None;
         self.recoveries = 0;
         self.cloud = None;
-        self.young_next = None;
-        self.young.clear();
+        self.perceived_pending = false;
+        self.perceived_now = false;
         self.ticks = 0;
         if let Some(s) = self.senses.as_mut() {
             // Rebuilding what was valid when it was set cannot fail.
@@ -576,7 +573,7 @@ impl Navigator {
         movers: &[MovingDisc],
     ) -> Result<Command> {
         self.ticks += 1;
-        self.young = self.young_next.take().unwrap_or_default();
+        self.perceived_now = std::mem::take(&mut self.perceived_pending);
         check_tick_time(t, self.last_t)?;
         motion::check_state(pose, velocity)?;
         let dt = self.last_t.map_or(0.0, |t0| t - t0);
@@ -921,12 +918,18 @@ impl Navigator {
                 // that has no way on. Not among discs that move: the evasive move must not wait
                 // (corridor_crossing 5000-5019 under "unicycle": 11 -> 3 reached when it did).
                 // (DWA brakes first, as before: its window is the move.)
+                // The perceived discs are the last of the movers, after the host's; a young one
+                // (not classified moving) does not count.
+                let moving: &[bool] = if self.perceived_now {
+                    self.perceived_moving()
+                } else {
+                    &[]
+                };
                 let keep = !dwa
                     && velocity.v > 0.0
                     && !movers.iter().enumerate().any(|(i, m)| {
-                        // The perceived discs are the last of the movers, after the host's.
-                        let tail = (i + self.young.len()).checked_sub(movers.len());
-                        !tail.is_some_and(|j| self.young[j])
+                        let tail = (i + moving.len()).checked_sub(movers.len());
+                        tail.is_none_or(|j| moving[j])
                             && m.velocity[0].hypot(m.velocity[1]) >= MOVING_SPEED
                     })
                     && self

@@ -12,7 +12,7 @@
 //!    every `min_interval` ticks, and the planner follows the new path;
 //! 3. **tracking** ([`Perception::update`]): the tracks that are not static become moving discs,
 //!    with their mirror images in the mapped walls their courses meet
-//!    ([`wall_images`], with `images`).
+//!    ([`wall_images`](crate::perception::wall_images), with `images`).
 //!
 //! The Python front did the same steps with the same core calls before they moved here; the
 //! episodes are unchanged.
@@ -20,7 +20,7 @@
 use crate::error::{Error, Result};
 use crate::grid::Grid;
 use crate::perception::{
-    wall_images, Lidar, Memory, MemoryConfig, Perception, ScanHits, TrackerConfig,
+    wall_image, Lidar, Memory, MemoryConfig, Perception, ScanHits, TrackerConfig,
 };
 use crate::planner::{LaserScan, MovingDisc, ReferenceConfig};
 use crate::world::{Pose2, World};
@@ -228,21 +228,19 @@ impl Senses {
                 let d = tr.moving_discs();
                 self.moving = tr.moving_flags();
                 match self.cfg.images {
-                    Some(h) if !d.is_empty() => {
-                        // The images follow the discs, in their order (`wall_images`): each
-                        // takes its disc's flag.
-                        let mut flags = self.moving.clone();
-                        for (k, one) in d.iter().enumerate() {
-                            if wall_images(map, std::slice::from_ref(one), h, IMAGE_MIN_COS).len()
-                                > 1
-                            {
-                                flags.push(self.moving[k]);
+                    Some(h) => {
+                        // `wall_images`: the discs, then their images in their order, each
+                        // image with its disc's flag.
+                        let mut out = d.clone();
+                        for (one, k) in d.iter().zip(0..) {
+                            if let Some(img) = wall_image(map, one, h, IMAGE_MIN_COS) {
+                                out.push(img);
+                                self.moving.push(self.moving[k]);
                             }
                         }
-                        self.moving = flags;
-                        wall_images(map, &d, h, IMAGE_MIN_COS)
+                        out
                     }
-                    _ => d,
+                    None => d,
                 }
             }
             None => Vec::new(),

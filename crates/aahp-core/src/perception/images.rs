@@ -38,7 +38,8 @@ pub fn wall_images(
     out
 }
 
-fn image(map: &World, d: &MovingDisc, horizon: f64, min_cos: f64) -> Option<MovingDisc> {
+/// The mirror image of one disc ([`wall_images`]), if it has one.
+pub(crate) fn image(map: &World, d: &MovingDisc, horizon: f64, min_cos: f64) -> Option<MovingDisc> {
     let [cx, cy] = d.center;
     let [vx, vy] = d.velocity;
     let r = d.radius;

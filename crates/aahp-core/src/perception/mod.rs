@@ -26,6 +26,7 @@ mod memory;
 mod tests;
 mod tracker;
 
+pub(crate) use images::image as wall_image;
 pub use images::wall_images;
 pub(crate) use lidar::check_time;
 pub use lidar::{unexplained_hits, Lidar, ScanHits};
