@@ -21,6 +21,7 @@
 //! algorithm in the points' order (no shuffle; a few points).
 
 use super::orca::{self, Neighbour, OrcaConfig};
+use super::towards;
 use super::walls::Walls;
 use crate::error::{Error, Result};
 use crate::planner::MovingDisc;
@@ -128,17 +129,6 @@ impl Observed {
                 "observed human {i}: every number must be finite, radius and speed > 0: {self:?}"
             )))
         }
-    }
-}
-
-/// The preferred velocity towards `goal` at `speed` (onto it in one step when that close).
-fn towards(p: [f64; 2], goal: [f64; 2], speed: f64, dt: f64) -> [f64; 2] {
-    let d = [goal[0] - p[0], goal[1] - p[1]];
-    let n = d[0].hypot(d[1]);
-    if n <= speed * dt {
-        [d[0] / dt, d[1] / dt]
-    } else {
-        [d[0] / n * speed, d[1] / n * speed]
     }
 }
 
