@@ -191,6 +191,7 @@ pub fn load(name: &'static str) -> Scenario {
             feasibility,
             safety: ds.safety,
             dwell_go_on: ds.dwell_go_on,
+            lead_time: ds.lead_time,
         },
         astar: ReferenceConfig {
             resolution: field(&doc, "astar", "resolution", da.resolution),

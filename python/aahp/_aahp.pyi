@@ -283,10 +283,11 @@ def motion_defaults() -> dict[str, float]:
 # ---- planner ----------------------------------------------------------------------------------
 
 # (robot_radius, range, step, fov, lidar_fov, n_candidates, n_rays, lidar_rays, feasibility,
-# safety_ratio[, dwell_go_on]): the last field is optional (default: the core's).
+# safety_ratio[, dwell_go_on[, lead_time]]): the last fields are optional (default: the core's).
 _SensorArgs = (
     tuple[float, float, float, float, float, int, int, int, str, str]
     | tuple[float, float, float, float, float, int, int, int, str, str, bool]
+    | tuple[float, float, float, float, float, int, int, int, str, str, bool, float]
 )
 _Flat = tuple[str, list[float]]
 

@@ -22,15 +22,38 @@ use crate::world::PyWorld;
 /// safety)`.
 type SensorTuple = (f64, f64, f64, f64, f64, usize, usize, usize, String, String);
 
-/// The sensor's parameters from Python: [`SensorTuple`] followed by `dwell_go_on`, or the ten
-/// fields alone (`dwell_go_on` then takes the core's default, off).
+/// The sensor's parameters from Python: [`SensorTuple`] followed by `dwell_go_on` and
+/// `lead_time`, by `dwell_go_on` alone, or the ten fields alone (the missing ones then take the
+/// core's defaults: off).
 #[derive(Clone)]
-pub(crate) struct SensorArgs(SensorTuple, bool);
+pub(crate) struct SensorArgs(SensorTuple, bool, f64);
 
 impl<'a, 'py> FromPyObject<'a, 'py> for SensorArgs {
     type Error = PyErr;
 
     fn extract(ob: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        type Twelve = (
+            f64,
+            f64,
+            f64,
+            f64,
+            f64,
+            usize,
+            usize,
+            usize,
+            String,
+            String,
+            bool,
+            f64,
+        );
+        let d = SensorConfig::default();
+        if let Ok(t) = ob.extract::<Twelve>() {
+            return Ok(Self(
+                (t.0, t.1, t.2, t.3, t.4, t.5, t.6, t.7, t.8, t.9),
+                t.10,
+                t.11,
+            ));
+        }
         type Eleven = (
             f64,
             f64,
@@ -48,10 +71,11 @@ impl<'a, 'py> FromPyObject<'a, 'py> for SensorArgs {
             return Ok(Self(
                 (t.0, t.1, t.2, t.3, t.4, t.5, t.6, t.7, t.8, t.9),
                 t.10,
+                d.lead_time,
             ));
         }
         let t: SensorTuple = ob.extract()?;
-        Ok(Self(t, SensorConfig::default().dwell_go_on))
+        Ok(Self(t, d.dwell_go_on, d.lead_time))
     }
 }
 
@@ -59,7 +83,7 @@ impl<'a, 'py> FromPyObject<'a, 'py> for SensorArgs {
 type CostArgs = (f64, f64, f64, bool);
 
 pub(crate) fn sensor(args: SensorArgs) -> PyResult<SensorConfig> {
-    let SensorArgs(s, dwell_go_on) = args;
+    let SensorArgs(s, dwell_go_on, lead_time) = args;
     let feasibility = match s.8.as_str() {
         "swept" => Feasibility::Swept,
         "ray" => Feasibility::Ray,
@@ -90,6 +114,7 @@ pub(crate) fn sensor(args: SensorArgs) -> PyResult<SensorConfig> {
         feasibility,
         safety,
         dwell_go_on,
+        lead_time,
     })
 }
 
@@ -635,6 +660,7 @@ fn defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     sensor.set_item("fov", s.fov)?;
     sensor.set_item("n_candidates", s.n_candidates)?;
     sensor.set_item("dwell_go_on", s.dwell_go_on)?;
+    sensor.set_item("lead_time", s.lead_time)?;
     sensor.set_item("n_rays", s.n_rays)?;
     sensor.set_item("feasibility", "swept")?;
     sensor.set_item("safety_ratio", "area")?;

@@ -15,11 +15,12 @@ The robot's scenario fields follow the benchmark (``docs/crowds.md`` lists them)
 counts the goal reached within the robot's radius; here the robot then drives onto it), a 6 m,
 360-ray lidar (``sensor_range``; the benchmark's robot knows every human exactly, which is
 ``sensing="world"``, the default), 145 candidates all round (``fov`` 2 pi), predicted human
-discs growing at 0.3 m/s with world sensing, 0.4 m/s with scan sensing (``track_growth``), with
+discs growing at 0.3 m/s with world sensing, 0.25 m/s with scan sensing (``track_growth``), with
 world sensing each human predicted by ORCA run forward on the observed crowd as well
 (``predict="orca"``), a move safe when the robot could stand at the candidate or go on at its
-velocity for the dwell (``dwell_go_on``; all chosen on development seeds 0-999,
-``docs/crowds.md``, "Predicting people" and "Going on"), the humans blind
+velocity for the dwell (``dwell_go_on``), the target turned out of the predicted humans' way
+over 3 s (``lead_time``; all chosen on development seeds 0-999, ``docs/crowds.md``,
+"Predicting people", "Going on" and "Aiming past the crowd"), the humans blind
 to the robot (``sees_robot=False``, the benchmark's "invisible" setting) unless asked. The map is a 30 m x 30 m open square about the origin (the
 benchmark has no walls; its border is beyond ORCA's 5 s obstacle horizon at 1 m/s from every
 start and goal).
@@ -58,6 +59,8 @@ ROBOT_SPEED = 1.0
 TIME_STEP = 0.25
 TIME_LIMIT = 25.0
 DISCOMFORT_DIST = 0.2
+#: The target's velocity-obstacle look-ahead (s), chosen on development seeds 0-999.
+LEAD_TIME = 3.0
 #: Half the side of the open map (m): ORCA slows an agent that heads for a wall within its 5 s
 #: obstacle horizon, so the border stays beyond that (the benchmark has no walls).
 HALF_MAP = 15.0
@@ -92,16 +95,19 @@ def _benchmark_scenario(kind: str, seed: int, humans: list[tuple[float, float, f
     kw: dict[str, Any] = dict(
         # The robot's settings for crowds, chosen on development seeds (docs/crowds.md):
         # candidates all round (it may step aside or back), predicted human discs growing at
-        # 0.3 m/s with world sensing and 0.4 m/s with scan sensing (a human's velocity changes as
+        # 0.3 m/s with world sensing and 0.25 m/s with scan sensing (a human's velocity changes as
         # it gives way to others; a scan track's velocity is an estimate), with world sensing the
         # humans predicted by ORCA run forward on the observed crowd as well (predict="orca"),
         # and a move safe when the robot can stand or go on at its velocity for the dwell
-        # (dwell_go_on: a robot as fast as the humans need not be able to stop in their way).
+        # (dwell_go_on: a robot as fast as the humans need not be able to stop in their way),
+        # and the target turned onto the nearest heading clear of the predicted humans for 3 s
+        # (lead_time: it aims past the crowd instead of at it).
         fov=2 * math.pi,
         n_candidates=145,
-        track_growth=0.3 if sensing == "world" else 0.4,
+        track_growth=0.3 if sensing == "world" else 0.25,
         predict="orca",
         dwell_go_on=True,
+        lead_time=LEAD_TIME,
         robot_speed=ROBOT_SPEED,
         time_limit=TIME_LIMIT,
         goal_tolerance=ROBOT_RADIUS,

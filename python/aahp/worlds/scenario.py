@@ -133,6 +133,14 @@ class Scenario:
         go on at the step's velocity for the dwell and stay clear of every predicted mover (one
         of the two ways must keep clear of all of them). The crowd kinds set it
         (``docs/crowds.md``, "Going on"). The default is the core's.
+    lead_time : float, default 0.0
+        With predicted movers: seconds over which the planner's target must be clear of them.
+        When driving straight at the target at ``robot_speed`` would meet a predicted mover's
+        disc within ``lead_time`` (or before the target), the target is turned about the robot
+        onto the nearest heading (of 144 all round) that keeps clear that long: a velocity
+        obstacle over ``lead_time`` (Fiorini and Shiller 1998), so AAHP aims past a crowd
+        instead of walking at it until the next step is blocked. 0 (the default, the core's):
+        off. The crowd kinds set 3 s (``docs/crowds.md``, "Aiming past the crowd").
     recovery : {"auto", "none", "rotate"}, default "auto"
         When no candidate is feasible: end the episode as ``stuck`` (``"none"``, the paper), or
         recover (``"rotate"``: the best move all round, an evasive move away from tracked movers,
@@ -228,6 +236,7 @@ class Scenario:
     track_growth: float | None = _aahp.Perception.defaults()["growth"]
     dwell: float = 2.0
     dwell_go_on: bool = _S["dwell_go_on"]
+    lead_time: float = _S["lead_time"]
     recovery: str = "auto"
     recovery_turn: float = _E["recovery_turn"]
     recovery_turns: int = _E["recovery_turns"]
@@ -281,6 +290,7 @@ class Scenario:
         if self.scan_margin is not None:
             _non_negative("scan_margin", self.scan_margin)
         _non_negative("dwell", self.dwell)
+        _non_negative("lead_time", self.lead_time)
         _positive("scan_rate", self.scan_rate)
         for name in ("max_yaw_rate", "max_accel", "max_yaw_accel", "control_rate"):
             _positive(name, getattr(self, name))
@@ -479,7 +489,7 @@ class Scenario:
             cache[m] = _Reference(*ref)
         return cache[m]
 
-    def _sensor(self) -> tuple[float, float, float, float, float, int, int, int, str, str, bool]:
+    def _sensor(self) -> tuple[float, float, float, float, float, int, int, int, str, str, bool, float]:
         lidar_fov, lidar_rays = self.lidar
         return (
             float(self.robot_radius),
@@ -493,6 +503,7 @@ class Scenario:
             self.feasibility,
             self.safety_ratio,
             bool(self.dwell_go_on),
+            float(self.lead_time),
         )
 
     def _world_core(self) -> Any:
@@ -621,6 +632,7 @@ _SECTIONS: dict[str, dict[str, str]] = {
         "track_growth": "track_growth",
         "dwell": "dwell",
         "dwell_go_on": "dwell_go_on",
+        "lead_time": "lead_time",
     },
     "simulation": {
         "goal_tolerance": "goal_tolerance",

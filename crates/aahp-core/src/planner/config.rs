@@ -81,6 +81,14 @@ pub struct SensorConfig {
     /// humans can always keep moving, and standing still in a non-reacting human's way is
     /// what made it flee along the human's path.
     pub dwell_go_on: bool,
+    /// With moving obstacles: the look-ahead (s) of the target's velocity obstacle. When the
+    /// robot, driving straight at the target at its speed (`step` per horizon), would meet a
+    /// predicted disc within `lead_time` s (or before reaching the target), the target is turned
+    /// about the robot onto the nearest heading that keeps clear of every disc that long
+    /// ([`super::lead_target`]); the decision rule then aims there. `0` (the default): off, the
+    /// target as before. The crowd scenario kinds set 3 s (`docs/crowds.md`, "Aiming past the
+    /// crowd"): without it AAHP goes straight until a human blocks the next step, then detours.
+    pub lead_time: f64,
 }
 
 impl Default for SensorConfig {
@@ -100,6 +108,7 @@ impl Default for SensorConfig {
             feasibility: Feasibility::Swept,
             safety: SafetyRatio::Area,
             dwell_go_on: false,
+            lead_time: 0.0,
         }
     }
 }
@@ -121,7 +130,14 @@ impl SensorConfig {
         }
         count("n_candidates", self.n_candidates, MAX_CANDIDATES)?;
         count("n_rays", self.n_rays, MAX_RAYS)?;
-        count("lidar_rays", self.lidar_rays, MAX_RAYS)
+        count("lidar_rays", self.lidar_rays, MAX_RAYS)?;
+        if !(self.lead_time.is_finite() && self.lead_time >= 0.0) {
+            return Err(Error::InvalidValue(format!(
+                "lead_time must be finite and >= 0, got {}",
+                self.lead_time
+            )));
+        }
+        Ok(())
     }
 }
 

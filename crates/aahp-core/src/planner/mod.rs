@@ -30,7 +30,9 @@ pub use dwa::{
 };
 pub use env::{Inflated, Near, Seen, Sensed};
 pub use episode::{EpisodeConfig, MAX_STEPS};
-pub use predict::{moving_contact_time, standing_gap, MovingDisc, WithMovers, MAX_MOVING};
+pub use predict::{
+    lead_target, moving_contact_time, standing_gap, MovingDisc, WithMovers, LEAD_HEADINGS, MAX_MOVING,
+};
 pub use pursuit::PursuitConfig;
 pub use reference::{plan_reference_path, ReferenceConfig, ReferencePath};
 pub use tracker::PathTracker;
@@ -528,13 +530,34 @@ impl Planner {
         } else {
             let env = WithMovers::new(world, movers, horizon[0], horizon[1])?
                 .going_on(self.sensor.dwell_go_on);
-            self.step_in(&env, pose)
+            let lead = self.sensor.lead_time;
+            if lead > 0.0 && horizon[0] > 0.0 {
+                let speed = self.sensor.step / horizon[0];
+                let r = self.sensor.robot_radius;
+                self.decide(&env, pose, |pos, target| {
+                    lead_target(pos, target, r, speed, lead, movers)
+                })
+            } else {
+                self.step_in(&env, pose)
+            }
         }
     }
 
     /// [`Planner::step`] deciding from any [`Sensed`] surroundings: the exact world, or the
     /// points of one lidar scan (scan-only sensing).
     pub fn step_in<S: Sensed>(&mut self, world: &S, pose: Pose2) -> Result<Step> {
+        self.decide(world, pose, |_, _| None)
+    }
+
+    /// [`Planner::step_in`] with the target turned by `turn(position, target)` when it gives a
+    /// point ([`SensorConfig::lead_time`]): the decision rule aims there and eq. 16 measures
+    /// the distance to it (plus the reference path beyond the look-ahead point).
+    fn decide<S: Sensed>(
+        &mut self,
+        world: &S,
+        pose: Pose2,
+        turn: impl FnOnce([f64; 2], [f64; 2]) -> Option<[f64; 2]>,
+    ) -> Result<Step> {
         check_pose(pose)?;
         let scan_safety = self.own_scan_safety(world, pose);
         let pos = [pose.x, pose.y];
@@ -560,6 +583,8 @@ impl Planner {
             }
             _ => self.goal,
         };
+        let turned = turn(pos, target);
+        let target = turned.unwrap_or(target);
         self.reference_point = Some(target);
         let (status, next, choice) = match &self.method {
             Method::Apf(cfg) => {
@@ -608,7 +633,7 @@ impl Planner {
                         beyond: t.remaining(),
                     },
                     _ => decide::GoalDistance {
-                        via: self.goal,
+                        via: turned.unwrap_or(self.goal),
                         beyond: 0.0,
                     },
                 };

@@ -305,6 +305,67 @@ impl<N: Near> Near for MoversNear<'_, N> {
     }
 }
 
+/// Headings [`lead_target`] tries: a full circle in 2.5 degree steps.
+pub const LEAD_HEADINGS: usize = 144;
+
+/// The target turned out of the velocity obstacles of the moving discs (Fiorini and Shiller
+/// 1998, over `lead` s): `None` when driving straight from `pos` at `target` at `speed` keeps the
+/// robot's disc (radius `r`) clear of every disc for `min(lead, |target - pos| / speed)` s, or
+/// when no heading does; otherwise the point at the target's distance from `pos` along the
+/// heading nearest the target's, among [`LEAD_HEADINGS`] headings all round, that keeps clear
+/// (at equal turns the anticlockwise one first). The discs grow as they do for the decision, so
+/// an uncertain prediction is passed wide. Only the movers are considered: the static world is
+/// left to the candidates' feasibility.
+///
+/// # Examples
+/// ```
+/// use aahp_core::planner::{lead_target, MovingDisc};
+/// // A walker crossing 2 m ahead from the right at 1 m/s: straight on, the robot meets it.
+/// let walker = [MovingDisc::new([2.0, -2.0], [0.0, 1.0], 0.3)];
+/// let t = lead_target([0.0, 0.0], [8.0, 0.0], 0.3, 1.0, 3.0, &walker).unwrap();
+/// assert!((t[0].hypot(t[1]) - 8.0).abs() < 1e-9 && t[1] != 0.0);
+/// // Nobody in the way: the target stands.
+/// assert!(lead_target([0.0, 0.0], [8.0, 0.0], 0.3, 1.0, 3.0, &[]).is_none());
+/// ```
+pub fn lead_target(
+    pos: [f64; 2],
+    target: [f64; 2],
+    r: f64,
+    speed: f64,
+    lead: f64,
+    discs: &[MovingDisc],
+) -> Option<[f64; 2]> {
+    let (gx, gy) = (target[0] - pos[0], target[1] - pos[1]);
+    let dist = gx.hypot(gy);
+    if discs.is_empty() || !(dist > 0.0 && speed > 0.0 && lead > 0.0) {
+        return None;
+    }
+    let t = lead.min(dist / speed);
+    let clear = |th: f64| {
+        let (s, c) = th.sin_cos();
+        // In a disc's frame the robot moves from pos by t (speed u - velocity).
+        discs.iter().all(|m| {
+            let end = [
+                pos[0] + t * (speed * c - m.velocity[0]),
+                pos[1] + t * (speed * s - m.velocity[1]),
+            ];
+            first_within(m.center, [r + m.radius, m.growth * t], pos, end).is_none()
+        })
+    };
+    let base = gy.atan2(gx);
+    if clear(base) {
+        return None;
+    }
+    let turn = |k: usize| std::f64::consts::TAU * k as f64 / LEAD_HEADINGS as f64;
+    (1..=LEAD_HEADINGS / 2)
+        .flat_map(|k| [base + turn(k), base - turn(k)])
+        .find(|&th| clear(th))
+        .map(|th| {
+            let (s, c) = th.sin_cos();
+            [pos[0] + dist * c, pos[1] + dist * s]
+        })
+}
+
 /// How far (m) the robot's disc stays from the discs once it has moved `a -> b` (in `horizon`
 /// s) and stands at `b` for `dwell` s: the smallest gap `distance - (r + radius)` over the
 /// discs and that standing time (`INFINITY` without discs; negative when they meet). The move
