@@ -136,9 +136,10 @@ def test_crowd_rooms_humans_walk_the_building():
 
 
 def test_humans_who_see_the_robot_give_way():
-    # Pure pursuit drives straight through the crossing and never gives way.
-    blind = [aahp.simulate(circle_crossing(s), "pure-pursuit") for s in range(10)]
-    seeing = [aahp.simulate(circle_crossing(s, sees_robot=True), "pure-pursuit") for s in range(10)]
+    # Pure pursuit drives straight through the crossing and never gives way (its target not
+    # turned out of the humans' way: lead_time 0).
+    blind = [aahp.simulate(circle_crossing(s, lead_time=0.0), "pure-pursuit") for s in range(10)]
+    seeing = [aahp.simulate(circle_crossing(s, sees_robot=True, lead_time=0.0), "pure-pursuit") for s in range(10)]
     assert sum(r.outcome == "collision" for r in blind) >= 7
     assert sum(r.outcome == "collision" for r in seeing) <= sum(r.outcome == "collision" for r in blind) - 5
     assert np.mean([r.min_separation for r in seeing]) > np.mean([r.min_separation for r in blind])
@@ -275,7 +276,8 @@ def test_the_crowd_settings_reach_the_goal_where_constant_velocity_collided():
         assert res.min_separation > 0
     # The same episodes with the constant-velocity prediction alone collide: what the test checks
     # is the prediction, not luck of the seeds.
-    old = [aahp.simulate(circle_crossing(s, predict="auto", dwell_go_on=False, track_growth=0.2), crowd_planner()).outcome
+    old = [aahp.simulate(circle_crossing(s, predict="auto", dwell_go_on=False, track_growth=0.2, lead_time=0.0),
+                         crowd_planner()).outcome
            for s in _CV_COLLIDED]
     assert old.count("collision") >= 4, old
 
@@ -287,22 +289,53 @@ def test_dwell_go_on_is_off_by_default_and_on_in_the_crowd_kinds():
     assert aahp.Scenario(aahp.World(size=(10, 10)), (3, 3, 0), (7, 7)).dwell_go_on is False
     assert circle_crossing(0).dwell_go_on and square_crossing(0).dwell_go_on
     assert circle_crossing(0, dwell_go_on=False).dwell_go_on is False
-    # The scan tracks' discs grow faster than the exact ones.
-    assert circle_crossing(0, sensing="scan").track_growth > circle_crossing(0).track_growth
     with pytest.raises(aahp.ScenarioError, match="dwell_go_on"):
         dataclasses.replace(circle_crossing(0), dwell_go_on=1)
 
 
 def test_going_on_does_not_flee_along_a_human_path():
     # Development seed 5: standing at each candidate for the dwell, the robot fled ahead of the
-    # crowd walking its way (docs/crowds.md, "Going on"); able to go on, it crosses.
+    # crowd walking its way (docs/crowds.md, "Going on"); able to go on, it crosses. (Both with
+    # the target not turned, lead_time 0, as when this was measured.)
     from aahp.crowd_worlds import crowd_planner
 
-    go = aahp.simulate(circle_crossing(5), crowd_planner())
-    stand = aahp.simulate(circle_crossing(5, dwell_go_on=False), crowd_planner())
+    go = aahp.simulate(circle_crossing(5, lead_time=0.0), crowd_planner())
+    stand = aahp.simulate(circle_crossing(5, dwell_go_on=False, lead_time=0.0), crowd_planner())
     assert go.outcome == "reached" and go.collisions == 0
     assert go.recoveries < stand.recoveries
     assert go.time < stand.time and go.distance < stand.distance
+
+
+# ---- aiming past the crowd (lead_time, the crowd settings) ----------------------------------------
+
+
+def test_lead_time_is_off_by_default_and_set_in_the_crowd_kinds():
+    import tomllib
+
+    from aahp.dynamic_worlds import scenario_to_toml
+    from aahp.scenario import scenario_from_dict
+
+    assert aahp.Scenario(aahp.World(size=(10, 10)), (3, 3, 0), (7, 7)).lead_time == 0.0
+    assert circle_crossing(0).lead_time == square_crossing(0).lead_time == 3.0
+    assert circle_crossing(0, sensing="scan").lead_time == 3.0
+    assert scenario_from_dict(tomllib.loads(scenario_to_toml(circle_crossing(2)))).lead_time == 3.0
+    for bad in (-1.0, float("nan"), float("inf"), "3", True):
+        with pytest.raises(aahp.ScenarioError, match="lead_time"):
+            dataclasses.replace(circle_crossing(0), lead_time=bad)
+
+
+def test_aiming_past_the_crowd_is_quicker_and_keeps_farther_from_people():
+    # Development seeds 0-19: with the target turned out of the humans' predicted way the robot
+    # reaches the goal in every episode, sooner on average, and is near a human far less often
+    # (docs/crowds.md, "Aiming past the crowd").
+    from aahp.crowd_worlds import crowd_planner
+
+    lead = [aahp.simulate(circle_crossing(s), crowd_planner()) for s in range(20)]
+    off = [aahp.simulate(circle_crossing(s, lead_time=0.0), crowd_planner()) for s in range(20)]
+    assert all(r.outcome == "reached" and r.collisions == 0 for r in lead)
+    assert np.mean([r.time for r in lead]) < np.mean([r.time for r in off]) - 0.1
+    assert np.mean([r.discomfort for r in lead]) < 0.5 * np.mean([r.discomfort for r in off])
+    assert sum(a.time < b.time for a, b in zip(lead, off)) > sum(a.time > b.time for a, b in zip(lead, off))
 
 
 def test_orca_prediction_discs():

@@ -47,14 +47,15 @@ POLICIES = {
 }
 
 #: Scenario fields a policy runs with besides its kind's: ORCA as the robot's policy takes the
-#: humans' current states (the paper's ORCA row), not the ORCA rollout prediction.
-FIELDS = {"orca": {"predict": "auto"}}
+#: humans' current states (the paper's ORCA row), not the ORCA rollout prediction; pure pursuit
+#: is the baseline that ignores the humans, so its target is not turned out of their way.
+FIELDS = {"orca": {"predict": "auto"}, "pure-pursuit": {"lead_time": 0.0}}
 
 
 def _episode(args: tuple[str, int, int, bool, str, str, str | None]) -> tuple[str, float, float, float]:
     kind, seed, n, visible, planner, sensing, predict = args
     make = circle_crossing if kind == "circle" else square_crossing
-    fields = FIELDS.get(planner, {}) if predict is None else {"predict": predict}
+    fields = {**FIELDS.get(planner, {}), **({} if predict is None else {"predict": predict})}
     sc = make(seed, n_humans=n, sees_robot=visible, sensing=sensing, **fields)
     p = crowd_planner() if planner == "crowd" else planner
     r = aahp.simulate(sc, p)

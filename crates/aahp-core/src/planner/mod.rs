@@ -31,7 +31,8 @@ pub use dwa::{
 pub use env::{Inflated, Near, Seen, Sensed};
 pub use episode::{EpisodeConfig, MAX_STEPS};
 pub use predict::{
-    lead_target, moving_contact_time, standing_gap, MovingDisc, WithMovers, LEAD_HEADINGS, MAX_MOVING,
+    lead_target, moving_contact_time, standing_gap, MovingDisc, WithMovers, LEAD_HEADINGS,
+    MAX_MOVING,
 };
 pub use pursuit::PursuitConfig;
 pub use reference::{plan_reference_path, ReferenceConfig, ReferencePath};
@@ -838,6 +839,58 @@ mod tests {
             (q[0] - 12.0).abs() < 1e-12 && (q[1] - 30.0).abs() < 1e-12,
             "{q:?}"
         );
+    }
+
+    #[test]
+    fn lead_time_turns_the_target_out_of_a_crossing_walkers_way() {
+        // A crowd-scale robot (0.3 m, 0.25 m steps in 0.25 s) heading east to (18, 10); a walker
+        // will cross its line 2 m ahead just as it gets there.
+        let world = World::new([40.0, 40.0], &[]).unwrap();
+        let walker = [MovingDisc::new([12.0, 8.0], [0.0, 1.0], 0.3)];
+        let pose = Pose2::new(10.0, 10.0, 0.0);
+        let sensor = |lead_time| SensorConfig {
+            robot_radius: 0.3,
+            range: 6.0,
+            step: 0.25,
+            fov: std::f64::consts::TAU,
+            n_candidates: 145,
+            lead_time,
+            ..SensorConfig::default()
+        };
+        let method = || {
+            Method::Aahp(AahpConfig {
+                target: Target::Goal,
+                ..AahpConfig::default()
+            })
+        };
+        let decide = |lead_time| {
+            let mut p = Planner::new(sensor(lead_time), method(), [18.0, 10.0], None).unwrap();
+            let s = p
+                .step_with_movers(&world, pose, &walker, [0.25, 2.0])
+                .unwrap();
+            (p.reference_point().unwrap(), s.pose)
+        };
+        let (q0, _) = decide(0.0);
+        assert_eq!(q0, [18.0, 10.0]);
+        let (q, next) = decide(3.0);
+        assert_eq!(
+            Some(q),
+            lead_target([10.0, 10.0], [18.0, 10.0], 0.3, 1.0, 3.0, &walker)
+        );
+        assert!(q[1] != 10.0);
+        // The move heads for the turned target's side of the line.
+        assert!(
+            (next.y - 10.0).signum() == (q[1] - 10.0).signum(),
+            "{next:?}"
+        );
+        // Without movers the lead time changes nothing.
+        let mut p = Planner::new(sensor(3.0), method(), [18.0, 10.0], None).unwrap();
+        p.step_with_movers(&world, pose, &[], [0.25, 2.0]).unwrap();
+        assert_eq!(p.reference_point(), Some([18.0, 10.0]));
+        // A bad lead time is refused.
+        for bad in [-1.0, f64::NAN, f64::INFINITY] {
+            assert!(Planner::new(sensor(bad), method(), [18.0, 10.0], None).is_err());
+        }
     }
 
     #[test]

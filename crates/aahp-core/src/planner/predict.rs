@@ -649,6 +649,113 @@ mod tests {
         assert!(still.cast_ray([10.0, 10.0], 0.0, 20.0) > 20.0 - 1e-9);
     }
 
+    /// The smallest gap, sampled every millisecond, between the robot driving from `pos` along
+    /// `th` at `speed` for `t` s and the growing discs (an independent check of `lead_target`).
+    fn sampled_gap(pos: [f64; 2], th: f64, speed: f64, t: f64, r: f64, m: &[MovingDisc]) -> f64 {
+        let n = (t * 1000.0).ceil() as usize;
+        (0..=n)
+            .map(|k| t * k as f64 / n as f64)
+            .flat_map(|u| {
+                m.iter().map(move |d| {
+                    let c = d.at(u);
+                    let p = [pos[0] + speed * u * th.cos(), pos[1] + speed * u * th.sin()];
+                    (p[0] - c[0]).hypot(p[1] - c[1]) - r - d.radius_at(u)
+                })
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn the_target_turns_onto_the_nearest_heading_clear_of_the_movers() {
+        let (pos, target, r, speed, lead) = ([10.0, 10.0], [18.0, 10.0], 0.3, 1.0, 3.0);
+        // Walkers crossing 2 m ahead, one from each side, and a third walking at the robot
+        // with an uncertain velocity.
+        let sets = [
+            vec![MovingDisc::new([12.0, 8.0], [0.0, 1.0], 0.3)],
+            vec![MovingDisc::new([12.5, 12.5], [-0.3, -1.0], 0.3)],
+            vec![MovingDisc {
+                growth: 0.3,
+                ..MovingDisc::new([14.0, 10.2], [-1.0, 0.0], 0.3)
+            }],
+            vec![
+                MovingDisc::new([12.0, 8.0], [0.0, 1.0], 0.3),
+                MovingDisc::new([13.0, 13.0], [0.0, -1.0], 0.3),
+            ],
+        ];
+        let step = std::f64::consts::TAU / LEAD_HEADINGS as f64;
+        for m in &sets {
+            // Straight on meets them within the lead time.
+            assert!(sampled_gap(pos, 0.0, speed, lead, r, m) < 0.0);
+            let q = lead_target(pos, target, r, speed, lead, m).expect("turned");
+            let th = (q[1] - pos[1]).atan2(q[0] - pos[0]);
+            assert!(((q[0] - pos[0]).hypot(q[1] - pos[1]) - 8.0).abs() < 1e-9);
+            // The heading found keeps clear for the lead time; every smaller turn does not.
+            assert!(sampled_gap(pos, th, speed, lead, r, m) > 0.0, "{m:?}");
+            let k = (th.abs() / step).round() as usize;
+            assert!((th.abs() - k as f64 * step).abs() < 1e-9);
+            for j in 0..k {
+                let a = j as f64 * step;
+                assert!(sampled_gap(pos, a, speed, lead, r, m) < 1e-9, "{j} of {k}");
+                assert!(
+                    sampled_gap(pos, -a, speed, lead, r, m) < 1e-9,
+                    "-{j} of {k}"
+                );
+            }
+        }
+        // At equal turns the anticlockwise heading comes first: a mirrored pair of walkers.
+        let pair = [
+            MovingDisc::new([12.0, 7.0], [0.0, 1.5], 0.3),
+            MovingDisc::new([12.0, 13.0], [0.0, -1.5], 0.3),
+        ];
+        let q = lead_target(pos, target, r, speed, lead, &pair).unwrap();
+        let mirrored = [q[0], 2.0 * pos[1] - q[1]];
+        assert!(q[1] > pos[1], "{q:?}");
+        assert!(
+            sampled_gap(
+                pos,
+                (mirrored[1] - 10.0).atan2(mirrored[0] - 10.0),
+                speed,
+                lead,
+                r,
+                &pair
+            ) > 0.0
+        );
+    }
+
+    #[test]
+    fn the_target_stands_when_the_way_is_clear_or_nothing_is() {
+        let (pos, target) = ([10.0, 10.0], [18.0, 10.0]);
+        // Nobody; a walker behind; one that crosses after the lead time; one beyond the target.
+        for m in [
+            vec![],
+            vec![MovingDisc::new([8.0, 10.0], [-1.0, 0.0], 0.3)],
+            vec![MovingDisc::new([15.0, 4.0], [0.0, 1.0], 0.3)],
+            vec![MovingDisc::new([11.0, 14.0], [0.0, 0.0], 0.3)],
+        ] {
+            assert_eq!(lead_target(pos, target, 0.3, 1.0, 3.0, &m), None, "{m:?}");
+        }
+        let near_goal = [MovingDisc::new([12.5, 10.0], [0.0, 0.0], 0.3)];
+        assert!(lead_target(pos, [11.5, 10.0], 0.3, 1.0, 3.0, &near_goal).is_none());
+        assert!(lead_target(pos, target, 0.3, 1.0, 3.0, &near_goal).is_some());
+        // Off: no lead time, no speed, on the target.
+        let crossing = [MovingDisc::new([12.0, 8.0], [0.0, 1.0], 0.3)];
+        assert!(lead_target(pos, target, 0.3, 1.0, 0.0, &crossing).is_none());
+        assert!(lead_target(pos, target, 0.3, 0.0, 3.0, &crossing).is_none());
+        assert!(lead_target(pos, pos, 0.3, 1.0, 3.0, &crossing).is_none());
+        // Surrounded: no heading is clear, the target stands.
+        let ring: Vec<_> = (0..12)
+            .map(|k| {
+                let a = std::f64::consts::TAU * f64::from(k) / 12.0;
+                MovingDisc::new(
+                    [10.0 + 1.0 * a.cos(), 10.0 + 1.0 * a.sin()],
+                    [0.0, 0.0],
+                    0.3,
+                )
+            })
+            .collect();
+        assert!(lead_target(pos, target, 0.3, 1.0, 3.0, &ring).is_none());
+    }
+
     #[test]
     fn bad_discs_are_refused() {
         let w = open();
