@@ -12,14 +12,19 @@ sensing; the fixed-weight ablation (AHP with W_obj1 on AAHP's A* target, ``"ahp-
 default AAHP (equal global weights) in the target cell only. World sensing predicts the humans
 with the crowd kinds' ``predict="orca"`` (ORCA run forward on the observed crowd), except for ORCA
 as the robot's policy, which sees the humans' current positions and velocities (``predict="auto"``:
-the paper's ORCA row; pure pursuit ignores the humans either way).
+the paper's ORCA row; pure pursuit ignores the humans either way, and its target is not turned
+out of their way: ``lead_time`` 0). Every other policy runs with the crowd kinds' fields
+(``lead_time`` 3 s included).
 
 Prints Markdown tables (success, collision, timeout with Wilson 95% intervals, mean time to
-goal over the successes, mean discomfort, mean min separation) and writes them to ``--out``.
+goal over the successes, standing on the goal and as CrowdNav counts it, the first step ending
+within the robot's radius of the goal; mean discomfort, mean min separation) and writes them
+to ``--out``.
 
 Usage::
 
-    python benches/python/crowd_study.py [--quick] [--out crowd_study.md] [--policies "ORCA, world;DWA, world"] [--predict auto]
+    python benches/python/crowd_study.py [--quick] [--out crowd_study.md] [--policies "ORCA, world;DWA, world"]
+        [--predict auto] [--lead-time 0] [--target-only]
 """
 
 from __future__ import annotations
@@ -52,17 +57,26 @@ POLICIES = {
 FIELDS = {"orca": {"predict": "auto"}, "pure-pursuit": {"lead_time": 0.0}}
 
 
-def _episode(args: tuple[str, int, int, bool, str, str, str | None]) -> tuple[str, float, float, float]:
-    kind, seed, n, visible, planner, sensing, predict = args
+def _episode(args: tuple[str, int, int, bool, str, str, str | None, dict]) -> tuple[str, float, float, float, float]:
+    kind, seed, n, visible, planner, sensing, predict, extra = args
     make = circle_crossing if kind == "circle" else square_crossing
-    fields = {**FIELDS.get(planner, {}), **({} if predict is None else {"predict": predict})}
+    fields = {**FIELDS.get(planner, {}), **({} if predict is None else {"predict": predict}), **extra}
     sc = make(seed, n_humans=n, sees_robot=visible, sensing=sensing, **fields)
     p = crowd_planner() if planner == "crowd" else planner
     r = aahp.simulate(sc, p)
-    return r.outcome, r.time, r.discomfort, r.min_separation
+    return r.outcome, r.time, r.discomfort, r.min_separation, crowdnav_time(sc, r)
 
 
-def _cells(res: list[tuple[str, float, float, float]]) -> str:
+def crowdnav_time(sc: aahp.Scenario, r: aahp.Result) -> float:
+    """The time to goal counted as CrowdNav counts it: the end of the first step that leaves the
+    robot within its radius of the goal (``nan`` if none does); ``Result.time`` is when it stands
+    on the goal."""
+    path, times = np.asarray(r.path), np.asarray(r.times)
+    near = np.nonzero(np.hypot(path[:, 0] - sc.goal[0], path[:, 1] - sc.goal[1]) < sc.robot_radius)[0]
+    return float(times[near[0]]) if len(near) else float("nan")
+
+
+def _cells(res: list[tuple[str, float, float, float, float]]) -> str:
     n = len(res)
     ok = [r for r in res if r[0] == "reached"]
     out = []
@@ -71,13 +85,14 @@ def _cells(res: list[tuple[str, float, float, float]]) -> str:
         lo, hi = wilson(k, n)
         out.append(f"{k / n:.3f} ({lo:.3f}-{hi:.3f})")
     t = np.mean([r[1] for r in ok]) if ok else float("nan")
+    tc = np.mean([r[4] for r in ok]) if ok else float("nan")
     sep = np.mean([max(r[3], 0.0) for r in res if np.isfinite(r[3])])
-    out += [f"{t:.2f}", f"{np.mean([r[2] for r in res]):.3f}", f"{sep:.2f}"]
+    out += [f"{t:.2f}", f"{tc:.2f}", f"{np.mean([r[2] for r in res]):.3f}", f"{sep:.2f}"]
     return " | ".join(out)
 
 
-HEADER = ("| policy | episodes | success | collision | timeout | time to goal (s) | discomfort | min separation (m) |\n"
-          "|---|---|---|---|---|---|---|---|")
+HEADER = ("| policy | episodes | success | collision | timeout | time to goal (s) | CrowdNav's count (s) | discomfort | min separation (m) |\n"
+          "|---|---|---|---|---|---|---|---|---|")
 
 
 def main() -> None:
@@ -89,7 +104,10 @@ def main() -> None:
                     help="run every policy with this prediction (auto: the constant-velocity one of before the ORCA rollout)")
     ap.add_argument("--policies", default=None, help="only these policies (names of the tables, separated by ;)")
     ap.add_argument("--target-only", action="store_true", help="the target cell alone")
+    ap.add_argument("--lead-time", type=float, default=None,
+                    help="run every policy with this lead_time (0: the target not turned, as before it)")
     args = ap.parse_args()
+    extra = {} if args.lead_time is None else {"lead_time": args.lead_time}
     only = None if args.policies is None else {p.strip() for p in args.policies.split(";")}
     target = range(10000, 10020) if args.quick else TARGET
     secondary = range(10000, 10020) if args.quick else SECONDARY
@@ -108,7 +126,7 @@ def main() -> None:
         for name, (planner, sensing) in policies.items():
             if only is not None and name not in only:
                 continue
-            res = list(ex.map(_episode, [("circle", s, 5, False, planner, sensing, args.predict) for s in target], chunksize=8))
+            res = list(ex.map(_episode, [("circle", s, 5, False, planner, sensing, args.predict, extra) for s in target], chunksize=8))
             emit(f"| {name} | {len(res)} | {_cells(res)} |")
         for kind in () if args.target_only else ("circle", "square"):
             for visible in (False, True):
@@ -122,7 +140,7 @@ def main() -> None:
                     for name, (planner, sensing) in POLICIES.items():
                         if only is not None and name not in only:
                             continue
-                        res = list(ex.map(_episode, [(kind, s, n, visible, planner, sensing, args.predict) for s in secondary], chunksize=8))
+                        res = list(ex.map(_episode, [(kind, s, n, visible, planner, sensing, args.predict, extra) for s in secondary], chunksize=8))
                         emit(f"| {name} | {len(res)} | {_cells(res)} |")
     emit(f"\n({time.time() - t0:.0f} s wall clock, {args.workers} worker processes)")
     if args.out:
