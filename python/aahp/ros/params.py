@@ -65,6 +65,10 @@ PARAMS: tuple[Param, ...] = (
     Param("predict", _F["predict"], "moving obstacles tracked from the scans: 'auto', 'linear' or 'none'", "predict",
           choices=PREDICT),
     Param("dwell", _F["dwell"], "seconds a stop at a candidate must stay clear of tracked movers", "dwell", (0.0, 60.0)),
+    Param("dwell_go_on", _F["dwell_go_on"], "a move is also safe when going on at its velocity for the dwell stays clear",
+          "dwell_go_on"),
+    Param("lead_time", _F["lead_time"], "seconds the target must be clear of tracked movers: turned onto the nearest "
+          "clear heading otherwise (0: off)", "lead_time", (0.0, 60.0)),
     Param("scan_timeout", 0.5, "zero velocity when the last good scan is older than this (s, node clock)",
           range=(0.01, 60.0)),
     Param("pose_timeout", 0.5, "zero velocity when the last pose is older than this (s, node clock)", range=(0.01, 60.0)),
