@@ -217,7 +217,8 @@ impl Planner {
         &self.scratch.global
     }
 
-    /// The reference point the last step steered towards (A* look-ahead point or goal).
+    /// The reference point the last step steered towards (A* look-ahead point or goal, turned
+    /// out of the movers' way by [`SensorConfig::lead_time`] when it was).
     pub fn reference_point(&self) -> Option<[f64; 2]> {
         self.reference_point
     }
