@@ -179,6 +179,21 @@ def test_no_panic_escapes_from_the_planner_core():
         assert status in ("moved", "stuck")
 
 
+def test_the_sensor_takes_ten_to_twelve_fields():
+    from aahp import _aahp
+
+    core = open_scenario().world.core
+    head = (1.0, 2.0, 2.0, math.pi, math.pi, 7, 5, 5, "swept", "area")
+    for sensor in (head, head + (True,), head + (True, 3.0), head + (False, 0.0)):
+        _aahp.Planner.ahp(core, (36.0, 36.0), sensor, (1, 1, 1), (0.2, 1.0, 0.0, True))
+    for bad in (head + (True, -1.0), head + (True, float("nan"))):
+        with pytest.raises(aahp.InvalidValueError, match="lead_time"):
+            _aahp.Planner.ahp(core, (36.0, 36.0), bad, (1, 1, 1), (0.2, 1.0, 0.0, True))
+    for wrong in (head[:9], head + (True, 3.0, 1.0), head + ("yes",)):
+        with pytest.raises(TypeError):
+            _aahp.Planner.ahp(core, (36.0, 36.0), wrong, (1, 1, 1), (0.2, 1.0, 0.0, True))
+
+
 def test_compare_keeps_planner_objects_with_the_same_name_apart():
     t = aahp.compare(open_scenario(), methods=[aahp.AHP(weights=(0.2, 0.2, 0.6)), aahp.AHP(weights=(0.6, 0.2, 0.2)), "ahp"])
     assert list(t) == ["AHP", "AHP (2)", "AHP with W_obj1"]

@@ -12,7 +12,7 @@ use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PySlice};
 
 use crate::errors::{IntoPyResult, ShapeError, UnknownMethodError};
 use crate::scene::PyScene;
@@ -32,50 +32,25 @@ impl<'a, 'py> FromPyObject<'a, 'py> for SensorArgs {
     type Error = PyErr;
 
     fn extract(ob: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
-        type Twelve = (
-            f64,
-            f64,
-            f64,
-            f64,
-            f64,
-            usize,
-            usize,
-            usize,
-            String,
-            String,
-            bool,
-            f64,
-        );
         let d = SensorConfig::default();
-        if let Ok(t) = ob.extract::<Twelve>() {
-            return Ok(Self(
-                (t.0, t.1, t.2, t.3, t.4, t.5, t.6, t.7, t.8, t.9),
-                t.10,
-                t.11,
-            ));
+        let n = ob.len()?;
+        if !(10..=12).contains(&n) {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "the sensor's parameters are 10 to 12 fields, got {n}"
+            )));
         }
-        type Eleven = (
-            f64,
-            f64,
-            f64,
-            f64,
-            f64,
-            usize,
-            usize,
-            usize,
-            String,
-            String,
-            bool,
-        );
-        if let Ok(t) = ob.extract::<Eleven>() {
-            return Ok(Self(
-                (t.0, t.1, t.2, t.3, t.4, t.5, t.6, t.7, t.8, t.9),
-                t.10,
-                d.lead_time,
-            ));
-        }
-        let t: SensorTuple = ob.extract()?;
-        Ok(Self(t, d.dwell_go_on, d.lead_time))
+        let head: SensorTuple = ob.get_item(PySlice::new(ob.py(), 0, 10, 1))?.extract()?;
+        let go_on = if n > 10 {
+            ob.get_item(10)?.extract()?
+        } else {
+            d.dwell_go_on
+        };
+        let lead = if n > 11 {
+            ob.get_item(11)?.extract()?
+        } else {
+            d.lead_time
+        };
+        Ok(Self(head, go_on, lead))
     }
 }
 
