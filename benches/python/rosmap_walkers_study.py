@@ -28,10 +28,11 @@ from corridor_study import outcome_cells  # benches/python: the same table cells
 
 ROWS = {
     "AAHP, scan sensing": ("aahp", {}),
+    "AAHP, scan, lead_time 0 (the target not turned, before)": ("aahp", {"lead_time": 0.0}),
     "AAHP, world sensing": ("aahp", {"sensing": "world"}),
     "AAHP, scan, replan=blocked": ("aahp", {"replan": "blocked"}),
     "AHP with W_obj1 on the A* target (fixed weights), scan": ("ahp-astar", {}),
-    "pure pursuit of the A* path, scan": ("pure-pursuit", {}),
+    "pure pursuit of the A* path, scan": ("pure-pursuit", {"lead_time": 0.0}),  # the baseline that ignores walkers
     "DWA, scan": ("dwa", {}),
 }
 

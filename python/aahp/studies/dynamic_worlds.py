@@ -198,6 +198,12 @@ def dynamic(seed: int, density: str | None = None, sensing: str = "scan") -> Sce
     raise _aahp.ScenarioError(f"dynamic: no valid layout for seed {seed}")
 
 
+#: ``rosmap_walkers``' target look-ahead past the walkers (s): the crowd kinds' value. On development
+#: seeds 0-299 it reached 265 goals with 30 collision episodes against 255 and 38 with none; 4 s did
+#: as well (265, 26), 2 s less well on seeds 0-99 (``docs/dynamic.md``, "Aiming past the walkers").
+LEAD_TIME = 3.0
+
+
 def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None, sensing: str = "scan") -> Scenario:
     """Walkers on a real building map: problem ``seed`` of ``random_scenarios("rosmaps", ...)``
     (the same map, start, goal and 0.2-0.3 m robot, with its 3.5 m, 360-ray lidar and 0.5 m
@@ -206,7 +212,9 @@ def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None
     0.3-0.6 m that the map does not know dropped on the robot's A* route where the robot can
     still pass it (its centre clears the walls by its half-diagonal plus the robot's diameter
     plus 0.3 m; on maps with no such place, as the TurtleBot3 sandbox, there is no box). Scan
-    sensing by default.
+    sensing by default. The planner's target is turned out of the tracked walkers' way over
+    ``lead_time`` 3 s, as in the crowd kinds (chosen on development seeds 0-299;
+    ``docs/dynamic.md``, "Aiming past the walkers").
 
     >>> sc = rosmap_walkers(0)
     >>> 2 <= len(sc.movers) <= 6, len(sc.unknown), sc.sensing
@@ -249,7 +257,8 @@ def rosmap_walkers(seed: int, n_walkers: int | None = None, data_dir: Any = None
         try:
             what = f"{len(movers)} walkers, {'a box' if box else 'no box'} not on the map"
             sc = dataclasses.replace(base, name=scenario_name("rosmap_walkers", seed), unknown=(box,) if box else (),
-                                     movers=tuple(movers), sensing=sensing, description=f"{base.description}; {what}")
+                                     movers=tuple(movers), sensing=sensing, lead_time=LEAD_TIME,
+                                     description=f"{base.description}; {what}")
         except _aahp.ScenarioError:
             continue
         if len(movers) == n and world_clear(sc, sc.goal):
