@@ -250,6 +250,7 @@ def test_rosmap_walkers_look_as_documented() -> None:
     for seed in range(12):
         sc, base = rosmap_walkers(seed), random_scenario("rosmaps", seed)
         assert sc.name == f"rosmap_walkers-{seed:04d}" and sc.sensing == "scan"
+        assert sc.lead_time == 3.0 and base.lead_time == 0.0  # aiming past the walkers (docs/dynamic.md)
         assert (sc.world, sc.start, sc.goal, sc.robot_radius, sc.sensor_range, sc.step) == (
             base.world, base.start, base.goal, base.robot_radius, base.sensor_range, base.step)
         assert 2 <= len(sc.movers) <= 6
