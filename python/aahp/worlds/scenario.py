@@ -140,7 +140,8 @@ class Scenario:
         onto the nearest heading (of 144 all round) that keeps clear that long: a velocity
         obstacle over ``lead_time`` (Fiorini and Shiller 1998), so AAHP aims past a crowd
         instead of walking at it until the next step is blocked. 0 (the default, the core's):
-        off. The crowd kinds set 3 s (``docs/crowds.md``, "Aiming past the crowd").
+        off. The crowd kinds and ``rosmap_walkers`` set 3 s (``docs/crowds.md``, "Aiming past the
+        crowd"; ``docs/dynamic.md``, "Aiming past the walkers").
     recovery : {"auto", "none", "rotate"}, default "auto"
         When no candidate is feasible: end the episode as ``stuck`` (``"none"``, the paper), or
         recover (``"rotate"``: the best move all round, an evasive move away from tracked movers,
