@@ -257,3 +257,26 @@ def test_the_replan_world_marks_the_remembered_cells_in_a_grid_map() -> None:
     rp2 = Replanner(sc2)
     rp2.observe(pose, ranges, sc.lidar[0], 0.0)
     assert len(rp2._world().obstacles) == len(rp2.cells)
+
+
+#: ``benches/python/unknown_boxes.py`` seed 3 (boxes the map lacks, rounded to the millimetre):
+#: stuck at (5.50, 5.26) when the tracker's young tracks of box corners closed every candidate.
+_UNKNOWN_BOXES_3 = ((3.07, 5.159, 4.01, 6.02), (3.115, 5.077, 4.708, 5.489), (6.414, 8.619, 8.109, 9.22),
+                    (4.237, 2.509, 5.304, 3.263), (8.288, 4.883, 8.797, 7.811), (6.854, 4.531, 7.695, 6.104),
+                    (3.837, 6.43, 4.383, 7.193))
+
+
+def test_a_robot_that_tracks_from_its_scans_recovers_even_where_the_simulator_has_no_movers() -> None:
+    # Whether the world holds movers is not the robot's to know when it tracks them from its
+    # scans: "auto" recovers there (docs/dynamic.md, "Recovery where the robot cannot know").
+    sc = aahp.Scenario(aahp.World(size=(12, 12)), start=(1.5, 1.5, math.pi / 4), goal=(10.5, 10.5), robot_radius=0.3,
+                       sensor_range=3.5, step_length=0.5, sensing="scan", replan="blocked",
+                       unknown=tuple(aahp.Rect(*r) for r in _UNKNOWN_BOXES_3))
+    assert not sc.movers and sc.recovery_mode == "rotate"
+    assert dataclasses.replace(sc, predict="none").recovery_mode == "none"  # no tracker: the paper's
+    assert dataclasses.replace(sc, sensing="world").recovery_mode == "none"  # the world known exactly
+    res = aahp.simulate(sc, "aahp")
+    assert res.outcome == "reached" and res.collisions == 0 and res.recoveries >= 1
+    # Without the recovery the same episode ends stuck, where its young tracks closed every candidate.
+    stuck = aahp.simulate(dataclasses.replace(sc, recovery="none"), "aahp")
+    assert stuck.outcome == "stuck" and "no feasible candidate" in stuck.reason

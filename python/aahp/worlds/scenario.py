@@ -149,7 +149,10 @@ class Scenario:
         ``docs/planners.md``). ``"auto"`` is ``"none"`` in a world without movers (the paper's
         tables) and ``"rotate"`` with movers, where no feasible candidate is a passing state (a
         walker in the way), not the paper's dead end: ending there, 28 of 40 corridors of
-        ``docs/dynamic.md`` end ``stuck``.
+        ``docs/dynamic.md`` end ``stuck``. It is ``"rotate"`` too when the robot tracks movers
+        from its scans (``sensing="scan"``, ``predict`` not ``"none"``), movers or not: whether
+        the world holds any is then not the robot's to know (``docs/dynamic.md``, "Recovery where
+        the robot cannot know").
     recovery_turn : float, default pi/4
     recovery_turns : int, default 8
     unknown : sequence of obstacles
@@ -265,10 +268,13 @@ class Scenario:
 
     @property
     def recovery_mode(self) -> str:
-        """The recovery in effect: ``recovery``, with ``"auto"`` resolved (``"rotate"`` with
-        movers, ``"none"`` without)."""
+        """The recovery in effect: ``recovery``, with ``"auto"`` resolved: ``"rotate"`` with
+        movers, or when the robot tracks movers from its scans (``sensing="scan"`` and a
+        ``predict`` other than ``"none"``: whether the world holds movers is then not the robot's
+        to know); ``"none"`` otherwise."""
         if self.recovery == "auto":
-            return "rotate" if self.movers else "none"
+            tracks = self.sensing == "scan" and self.predict != "none"
+            return "rotate" if self.movers or tracks else "none"
         return self.recovery
 
     def __post_init__(self) -> None:
