@@ -57,10 +57,10 @@ POLICIES = {
 FIELDS = {"orca": {"predict": "auto"}, "pure-pursuit": {"lead_time": 0.0}}
 
 
-def _episode(args: tuple[str, int, int, bool, str, str, str | None, dict]) -> tuple[str, float, float, float, float]:
-    kind, seed, n, visible, planner, sensing, predict, extra = args
+def _episode(args: tuple[str, int, int, bool, str, str, dict]) -> tuple[str, float, float, float, float]:
+    kind, seed, n, visible, planner, sensing, extra = args
     make = circle_crossing if kind == "circle" else square_crossing
-    fields = {**FIELDS.get(planner, {}), **({} if predict is None else {"predict": predict}), **extra}
+    fields = {**FIELDS.get(planner, {}), **extra}
     sc = make(seed, n_humans=n, sees_robot=visible, sensing=sensing, **fields)
     p = crowd_planner() if planner == "crowd" else planner
     r = aahp.simulate(sc, p)
@@ -107,7 +107,8 @@ def main() -> None:
     ap.add_argument("--lead-time", type=float, default=None,
                     help="run every policy with this lead_time (0: the target not turned, as before it)")
     args = ap.parse_args()
-    extra = {} if args.lead_time is None else {"lead_time": args.lead_time}
+    # Fields every policy runs with, over its own (FIELDS) and its kind's.
+    extra = {k: v for k, v in (("predict", args.predict), ("lead_time", args.lead_time)) if v is not None}
     only = None if args.policies is None else {p.strip() for p in args.policies.split(";")}
     target = range(10000, 10020) if args.quick else TARGET
     secondary = range(10000, 10020) if args.quick else SECONDARY
@@ -126,7 +127,7 @@ def main() -> None:
         for name, (planner, sensing) in policies.items():
             if only is not None and name not in only:
                 continue
-            res = list(ex.map(_episode, [("circle", s, 5, False, planner, sensing, args.predict, extra) for s in target], chunksize=8))
+            res = list(ex.map(_episode, [("circle", s, 5, False, planner, sensing, extra) for s in target], chunksize=8))
             emit(f"| {name} | {len(res)} | {_cells(res)} |")
         for kind in () if args.target_only else ("circle", "square"):
             for visible in (False, True):
@@ -140,7 +141,7 @@ def main() -> None:
                     for name, (planner, sensing) in POLICIES.items():
                         if only is not None and name not in only:
                             continue
-                        res = list(ex.map(_episode, [(kind, s, n, visible, planner, sensing, args.predict, extra) for s in secondary], chunksize=8))
+                        res = list(ex.map(_episode, [(kind, s, n, visible, planner, sensing, extra) for s in secondary], chunksize=8))
                         emit(f"| {name} | {len(res)} | {_cells(res)} |")
     emit(f"\n({time.time() - t0:.0f} s wall clock, {args.workers} worker processes)")
     if args.out:
